@@ -1,0 +1,48 @@
+# The course's commands. Each target sets itself up on a fresh machine.
+PYTHON ?= python3
+VENV   ?= .venv
+BIN    := $(VENV)/bin
+STAMP  := $(VENV)/.installed
+
+.PHONY: lab test demo figures exercises benchmarks lint clean
+
+$(BIN)/python:
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --upgrade pip
+
+$(STAMP): pyproject.toml | $(BIN)/python
+	$(BIN)/python -m pip install --quiet -e '.[dev]'
+	touch $(STAMP)
+
+## make lab: install the course and open JupyterLab on the notebooks
+lab: $(STAMP)
+	$(BIN)/jupyter lab notebooks/
+
+## make test: the whole suite: unit tests, notebooks, exercises and solutions
+test: $(STAMP)
+	MPLBACKEND=Agg $(BIN)/python -m pytest tests/ -q
+	$(BIN)/python tools/make_exercises.py --check
+	MPLBACKEND=Agg $(BIN)/python -m pytest -q -p no:cacheprovider --nbval-lax \
+		--nbval-current-env --nbval-cell-timeout=300 notebooks/ solutions/ exercises/
+
+## make demo: plan on a Moving AI map without Jupyter and write a PNG
+demo: $(STAMP)
+	MPLBACKEND=Agg $(BIN)/python -m boss_tutorial.demo
+
+## make figures: regenerate the images in figures/
+figures: $(STAMP)
+	MPLBACKEND=Agg $(BIN)/python tools/make_figures.py
+
+## make exercises: regenerate exercises/ from solutions/
+exercises: $(STAMP)
+	$(BIN)/python tools/make_exercises.py
+
+## make benchmarks: run every script in benchmarks/ and print its figures
+benchmarks: $(STAMP)
+	@for f in benchmarks/bench_*.py; do echo "== $$f"; MPLBACKEND=Agg $(BIN)/python $$f || exit 1; done
+
+lint: $(STAMP)
+	$(BIN)/ruff check boss_tutorial tests tools benchmarks
+
+clean:
+	rm -rf $(VENV) .pytest_cache

@@ -1,0 +1,12 @@
+"""Graders for the exercise notebooks.
+
+Each exercise notebook ends with a check cell such as ``grade_astar_loop(my_astar)``. A
+grader runs the student's function on several cases against the library's reference and
+prints what passed, what failed (the smallest failing case) and a hint; on a stub that
+still raises ``NotImplementedError`` it says what is left to write. Graders return a
+:class:`~boss_tutorial.exercises.grading.Report`, whose ``passed`` attribute tests use.
+"""
+
+from .grading import Report, run_cases
+
+__all__ = ["Report", "run_cases"]

@@ -1,0 +1,183 @@
+"""A* search, line by line as on the lecture slide (and Dijkstra as A* with h = 0).
+
+The slide's pseudo-code::
+
+    g(s_start) = 0; all other g-values are infinite; OPEN = {s_start};
+    while (s_goal is not expanded)
+        remove s with the smallest [f(s) = g(s) + h(s)] from OPEN;
+        insert s into CLOSED;
+        for every successor s' of s such that s' not in CLOSED
+            if g(s') > g(s) + c(s, s')
+                g(s') = g(s) + c(s, s');
+                insert s' into OPEN;
+
+OPEN is a binary heap (``heapq``). Python's heap cannot lower a key in place, so
+"insert s' into OPEN" pushes a new entry and the old one, now stale, is skipped when it is
+popped: a state popped while already in CLOSED is simply ignored (lazy deletion). Ties in
+f are broken towards the larger g, which is closer to the goal and expands fewer states.
+"""
+
+from __future__ import annotations
+
+import heapq
+import math
+import time
+
+from .graph import zero_heuristic
+from .result import BUDGET_EXHAUSTED, NO_PATH, SOLVED, Iteration, PlanResult
+
+INF = math.inf
+
+
+def check_budget(max_expansions, time_limit) -> None:
+    """Raise ``ValueError`` for a budget that is not a positive number (or None)."""
+    if max_expansions is not None and (
+        isinstance(max_expansions, bool) or not isinstance(max_expansions, int)
+        or max_expansions < 1
+    ):
+        raise ValueError(f"max_expansions must be a positive integer, got {max_expansions!r}")
+    if time_limit is not None and not (time_limit > 0):  # also rejects NaN
+        raise ValueError(f"time_limit must be a positive number of seconds, got {time_limit!r}")
+
+
+def validate_endpoints(graph, start, goal) -> None:
+    """Let the graph reject a bad start or goal with a clear message."""
+    validate = getattr(graph, "validate_state", None)
+    if validate is not None:
+        validate(start, "start")
+        validate(goal, "goal")
+
+
+def reconstruct_path(parent: dict, goal) -> list:
+    """Follow parent pointers back from ``goal``; return the path start -> goal."""
+    path = [goal]
+    while parent[path[-1]] is not None:
+        path.append(parent[path[-1]])
+    path.reverse()
+    return path
+
+
+def astar(graph, start, goal, *, heuristic=None, trace=None, max_expansions=None,
+          time_limit=None) -> PlanResult:
+    """Find a cheapest path from ``start`` to ``goal`` with A*.
+
+    Parameters
+    ----------
+    graph : Graph
+        Anything with ``successors(s)`` and ``heuristic(a, b)`` (see
+        :mod:`boss_tutorial.search.graph`), e.g. a :class:`~boss_tutorial.world.GridGraph`.
+    start, goal : state
+        Hashable states of ``graph``.
+    heuristic : callable, optional
+        ``h(s, goal) -> int``; defaults to ``graph.heuristic``. It must be admissible for
+        the path to be optimal, and consistent for CLOSED states never to improve.
+    trace : Trace, optional
+        Records ``open_insert``, ``expand``, ``closed_insert``, ``set_g`` and ``solution``.
+    max_expansions : int, optional
+        Stop with status ``"budget_exhausted"`` after this many expansions.
+    time_limit : float, optional
+        Stop with status ``"budget_exhausted"`` after this many seconds.
+
+    Returns
+    -------
+    PlanResult
+        ``status`` is ``"solved"`` with the path and its integer cost, ``"no_path"`` when
+        OPEN empties before the goal is expanded, or ``"budget_exhausted"``.
+
+    Raises
+    ------
+    ValueError
+        If the graph rejects ``start`` or ``goal`` (outside the map, on a lethal cell), or
+        the budget is not a positive number.
+
+    Examples
+    --------
+    >>> from boss_tutorial.search import ExplicitGraph
+    >>> g = ExplicitGraph([("A", "B", 1), ("B", "D", 1), ("A", "C", 1), ("C", "D", 3)])
+    >>> r = astar(g, "A", "D")
+    >>> r.status, r.path, r.cost
+    ('solved', ['A', 'B', 'D'], 2)
+    >>> astar(g, "D", "A").status
+    'no_path'
+    """
+    validate_endpoints(graph, start, goal)
+    check_budget(max_expansions, time_limit)
+    h = heuristic if heuristic is not None else graph.heuristic
+    successors = graph.successors
+    deadline = None if time_limit is None else time.perf_counter() + time_limit
+    budget = INF if max_expansions is None else max_expansions
+    recording = trace is not None
+
+    g = {start: 0}
+    parent = {start: None}
+    CLOSED = set()
+    h_start = h(start, goal)
+    OPEN = [(h_start, -0, start)]  # entries (f, -g, s): smallest f, then largest g
+    if recording:
+        trace.record("iteration", None, index=0, epsilon=1.0)
+        trace.record("set_g", start, value=0)
+        trace.record("open_insert", start, key=h_start)
+    expansions = 0
+    status = NO_PATH
+
+    while OPEN:
+        f, _, s = heapq.heappop(OPEN)
+        if s in CLOSED:  # a stale entry: s was reached more cheaply and already expanded
+            continue
+        if expansions >= budget or (
+            deadline is not None and (expansions & 255) == 0 and time.perf_counter() > deadline
+        ):
+            status = BUDGET_EXHAUSTED
+            break
+        CLOSED.add(s)
+        expansions += 1
+        g_s = g[s]
+        if recording:
+            trace.record("expand", s, g=g_s, key=f)
+            trace.record("closed_insert", s)
+        if s == goal:
+            status = SOLVED
+            break
+        for s2, c in successors(s):
+            if s2 in CLOSED:
+                continue
+            g_new = g_s + c
+            if g_new < g.get(s2, INF):
+                g[s2] = g_new
+                parent[s2] = s
+                f2 = g_new + h(s2, goal)
+                heapq.heappush(OPEN, (f2, -g_new, s2))
+                if recording:
+                    trace.record("set_g", s2, value=g_new)
+                    trace.record("open_insert", s2, key=f2)
+
+    if status == SOLVED:
+        path = reconstruct_path(parent, goal)
+        cost = g[goal]
+        if recording:
+            trace.record("solution", None, path=path, cost=cost, epsilon=1.0, bound=1.0)
+        return PlanResult(
+            status=SOLVED, path=path, cost=cost, epsilon=1.0, expansions=expansions,
+            iterations=[Iteration(1.0, 1.0, cost, expansions, path)],
+            reason=f"optimal path found after {expansions} expansions",
+        )
+    if status == BUDGET_EXHAUSTED:
+        reason = f"budget exhausted after {expansions} expansions, before the goal was expanded"
+    else:
+        reason = f"no path: OPEN emptied after {expansions} expansions without reaching the goal"
+    return PlanResult(
+        status=status, expansions=expansions,
+        iterations=[Iteration(1.0, INF, INF, expansions, [])], reason=reason,
+    )
+
+
+def dijkstra(graph, start, goal, **kwargs) -> PlanResult:
+    """Dijkstra's algorithm: :func:`astar` with the zero heuristic.
+
+    Examples
+    --------
+    >>> from boss_tutorial.search import ExplicitGraph
+    >>> dijkstra(ExplicitGraph([(0, 1, 5), (1, 2, 5), (0, 2, 11)]), 0, 2).cost
+    10
+    """
+    return astar(graph, start, goal, heuristic=zero_heuristic, **kwargs)

@@ -1,0 +1,117 @@
+"""The static cost map of the world model: free, dangerous and lethal cells.
+
+Boss kept static obstacles in a regular grid whose cells are *free*, *dangerous* or
+*lethal* (lecture slides, "Perception" and "World model"). Here each cell holds a cost
+**multiplier**: 1 for free terrain, a finite value > 1 for dangerous terrain (driving there
+costs that many times more), and ``inf`` for lethal cells, which no edge may touch.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+FREE = 0
+DANGEROUS = 1
+LETHAL = 2
+LETHAL_COST = math.inf
+
+
+def check_multipliers(cost: np.ndarray, what: str = "cost map") -> None:
+    """Raise ``ValueError`` unless every value is >= 1 or ``inf`` (no NaN, no negatives)."""
+    cost = np.asarray(cost, dtype=float)
+    bad = np.isnan(cost)
+    if bad.any():
+        y, x = np.argwhere(bad)[0] if cost.ndim == 2 else (0, int(np.argwhere(bad)[0][0]))
+        raise ValueError(f"{what}: NaN cost at cell (x={x}, y={y})")
+    bad = cost < 1
+    if bad.any():
+        idx = np.argwhere(bad)[0]
+        y, x = (idx[0], idx[1]) if cost.ndim == 2 else (0, idx[0])
+        value = cost[tuple(idx)]
+        kind = "negative" if value < 0 else "below 1"
+        raise ValueError(
+            f"{what}: {kind} cost {value!r} at cell (x={x}, y={y}); costs are multipliers, "
+            f"1 = free, > 1 = dangerous, inf = lethal"
+        )
+
+
+@dataclass
+class CostMap:
+    """A grid of cost multipliers, row ``y`` then column ``x`` (Moving AI's convention:
+    (0, 0) is the top-left cell when drawn).
+
+    Parameters
+    ----------
+    cost : array of shape (height, width)
+        1 = free, > 1 = dangerous, ``inf`` = lethal.
+    resolution : float
+        Cell side in metres.
+    origin : (float, float)
+        World coordinates (m) of the corner of cell (0, 0).
+
+    Examples
+    --------
+    >>> cm = CostMap.from_strings(["..#", ".~.", "..."])
+    >>> cm.classes().tolist()
+    [[0, 0, 2], [0, 1, 0], [0, 0, 0]]
+    """
+
+    cost: np.ndarray
+    resolution: float = 1.0
+    origin: tuple = (0.0, 0.0)
+
+    def __post_init__(self):
+        cost = np.array(self.cost, dtype=float)
+        if cost.ndim != 2 or cost.size == 0:
+            raise ValueError(f"cost map must be a non-empty 2-D array, got shape {cost.shape}")
+        check_multipliers(cost)
+        if not (self.resolution > 0 and math.isfinite(self.resolution)):
+            raise ValueError(f"resolution must be a positive number, got {self.resolution!r}")
+        self.cost = cost
+
+    @property
+    def height(self) -> int:
+        return self.cost.shape[0]
+
+    @property
+    def width(self) -> int:
+        return self.cost.shape[1]
+
+    @classmethod
+    def from_passable(cls, passable, **kwargs) -> "CostMap":
+        """Free where ``passable`` is true, lethal elsewhere."""
+        passable = np.asarray(passable, dtype=bool)
+        return cls(np.where(passable, 1.0, LETHAL_COST), **kwargs)
+
+    @classmethod
+    def from_strings(cls, rows, dangerous_cost: float = 5.0, **kwargs) -> "CostMap":
+        """Build a map from text rows: ``.`` free, ``~`` dangerous, ``#`` or ``@`` lethal."""
+        lookup = {".": 1.0, "~": dangerous_cost, "#": LETHAL_COST, "@": LETHAL_COST}
+        widths = {len(r) for r in rows}
+        if len(widths) != 1:
+            raise ValueError(f"rows of a cost map must have one length, got lengths {widths}")
+        grid = []
+        for y, row in enumerate(rows):
+            try:
+                grid.append([lookup[ch] for ch in row])
+            except KeyError as err:
+                raise ValueError(
+                    f"row {y}: unknown cell character {err.args[0]!r} (use . ~ # @)"
+                ) from None
+        return cls(np.array(grid), **kwargs)
+
+    def classes(self) -> np.ndarray:
+        """Each cell's class: ``FREE`` (0), ``DANGEROUS`` (1) or ``LETHAL`` (2)."""
+        out = np.full(self.cost.shape, DANGEROUS, dtype=np.int8)
+        out[self.cost == 1] = FREE
+        out[np.isinf(self.cost)] = LETHAL
+        return out
+
+    def in_bounds(self, x: int, y: int) -> bool:
+        return 0 <= x < self.width and 0 <= y < self.height
+
+    def copy(self) -> "CostMap":
+        return CostMap(self.cost.copy(), self.resolution, tuple(self.origin))

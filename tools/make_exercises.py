@@ -54,6 +54,9 @@ def exercise_notebook(path: Path) -> str:
     for i, cell in enumerate(nb.cells):
         if cell.cell_type == "code":
             cell.source = strip_solutions(cell.source, f"{path.name} cell {i}")
+            # a stub prints something else than the solution: nbval must not compare it
+            cell.source = "\n".join(line for line in cell.source.split("\n")
+                                     if line.strip() != "# NBVAL_CHECK_OUTPUT")
             cell.outputs = []
             cell.execution_count = None
         cell.metadata.pop("execution", None)

@@ -1,0 +1,199 @@
+"""A* against independent oracles: Moving AI optimal lengths and networkx Dijkstra."""
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from oracles import nx_cost, nx_grid, path_cost, random_costs
+
+from boss_tutorial.search import (
+    NO_PATH, SOLVED, ExplicitGraph, PlanResult, Trace, astar, dijkstra,
+)
+from boss_tutorial.world import GridGraph, read_map, read_scen
+
+MOVINGAI_SETS = [
+    # (map, every k-th problem): all of arena and den312d, samples of the larger maps
+    ("dao/arena", 1),
+    ("dao/den312d", 1),
+    ("cities/Berlin_0_256", 10),
+    ("random/random512-10-0", 40),
+    ("random/random512-40-0", 60),
+    ("mazes/maze512-1-0", 600),
+]
+
+
+@pytest.mark.parametrize("name,every", MOVINGAI_SETS, ids=[n for n, _ in MOVINGAI_SETS])
+def test_movingai_optimal_lengths(benchmarks, name, every):
+    m = read_map(benchmarks / "movingai" / "maps" / f"{name}.map")
+    problems = read_scen(benchmarks / "movingai" / "scenarios" / f"{name}.map.scen")[::every]
+    grid = GridGraph.from_movingai(m)
+    assert problems, "no problems read"
+    wrong = []
+    for p in problems:
+        r = astar(grid, grid.state(*p.start), grid.state(*p.goal))
+        assert r.success, f"line {p.line}: {r.reason}"
+        length = grid.path_length(r.path)
+        # the integer cost agrees with the exact length to the rounding of the diagonals
+        assert abs(r.cost_m - length) < 1e-4 * max(1.0, length)
+        if abs(length - p.optimal_length) > p.tolerance:
+            wrong.append((p.line, length, p.optimal_length))
+    assert not wrong, f"{len(wrong)} of {len(problems)} lengths differ, first: {wrong[:3]}"
+
+
+def test_path_is_connected_and_avoids_lethal_cells():
+    grid = GridGraph.from_strings(["....#....",
+                                   ".##.#.##.",
+                                   ".#..#..#.",
+                                   ".#.###.#.",
+                                   "........."])
+    r = astar(grid, grid.state(0, 0), grid.state(8, 0))
+    assert r.path[0] == grid.state(0, 0) and r.path[-1] == grid.state(8, 0)
+    assert all(not grid.is_lethal(s) for s in r.path)
+    assert path_cost(grid, r.path) == r.cost
+
+
+@settings(max_examples=60, deadline=None, derandomize=True)
+@given(seed=st.integers(0, 10**6), h=st.integers(1, 12), w=st.integers(1, 12))
+def test_astar_equals_networkx_dijkstra(seed, h, w):
+    rng = np.random.default_rng(seed)
+    cost = random_costs(rng, h, w)
+    free = np.argwhere(np.isfinite(cost))
+    if len(free) < 1:
+        return
+    (sy, sx), (gy, gx) = free[rng.integers(len(free))], free[rng.integers(len(free))]
+    grid = GridGraph(cost)
+    s, g = grid.state(int(sx), int(sy)), grid.state(int(gx), int(gy))
+    expected = nx_cost(nx_grid(cost), s, g)
+    r = astar(grid, s, g)
+    d = dijkstra(grid, s, g)
+    assert r.cost == expected == d.cost
+    assert r.success == (expected < math.inf)
+    if r.success:
+        assert path_cost(grid, r.path) == r.cost
+        assert r.expansions <= d.expansions  # a consistent h never expands more
+    else:
+        assert r.status == NO_PATH and r.path == [] and "no path" in r.reason
+
+
+@settings(max_examples=30, deadline=None, derandomize=True)
+@given(seed=st.integers(0, 10**6))
+def test_trace_expansions_are_the_expanded_states_in_order(seed):
+    rng = np.random.default_rng(seed)
+    cost = random_costs(rng, 10, 10)
+    free = np.argwhere(np.isfinite(cost))
+    (sy, sx), (gy, gx) = free[0], free[-1]
+    grid = GridGraph(cost)
+    s, g = grid.state(int(sx), int(sy)), grid.state(int(gx), int(gy))
+    trace = Trace()
+    r = astar(grid, s, g, trace=trace)
+    expanded = trace.expansions()
+    assert len(expanded) == r.expansions == len(set(expanded))
+    assert expanded[0] == s
+    if r.success:
+        assert expanded[-1] == g
+        # f-values of expansions never decrease with a consistent heuristic
+        keys = [e["key"] for e in trace.of_kind("expand")]
+        assert keys == sorted(keys)
+        # each expansion's g is the optimal cost-to-come (the CLOSED invariant)
+        G = nx_grid(cost)
+        for e in trace.of_kind("expand")[:15]:
+            assert e["g"] == nx_cost(G, s, e.state)
+        assert trace.solutions()[-1]["path"] == r.path
+    # the same search without a trace gives the same answer
+    assert astar(grid, s, g).path == r.path
+
+
+def test_brute_force_on_tiny_explicit_graphs():
+    # every simple path enumerated by networkx: the cheapest is what A* finds
+    import itertools
+
+    import networkx as nx
+    rng = np.random.default_rng(5)
+    for _ in range(40):
+        n = 6
+        edges = [(u, v, int(rng.integers(0, 9))) for u, v in itertools.permutations(range(n), 2)
+                 if rng.random() < 0.35]
+        G = nx.DiGraph()
+        G.add_nodes_from(range(n))
+        G.add_weighted_edges_from(edges)
+        graph = ExplicitGraph(edges)
+        for s, t in [(0, n - 1), (1, 2)]:
+            if s not in graph.states or t not in graph.states:
+                continue
+            paths = list(nx.all_simple_paths(G, s, t)) if s != t else [[s]]
+            best = min((sum(G[a][b]["weight"] for a, b in zip(p, p[1:])) for p in paths),
+                       default=math.inf)
+            assert astar(graph, s, t).cost == best
+
+
+def test_start_equals_goal():
+    grid = GridGraph.from_strings(["...", "..."])
+    r = astar(grid, 4, 4)
+    assert r.status == SOLVED and r.path == [4] and r.cost == 0 and r.expansions == 1
+
+
+def test_no_path_is_a_result_not_an_exception():
+    grid = GridGraph.from_strings([".#.", ".#.", ".#."])
+    r = astar(grid, grid.state(0, 0), grid.state(2, 2))
+    assert isinstance(r, PlanResult) and not r
+    assert r.status == NO_PATH and r.path == [] and r.cost == math.inf
+    assert r.expansions == 3 and "no path" in r.reason
+
+
+def test_diagonal_corner_cutting_is_not_allowed():
+    grid = GridGraph.from_strings([".#", "#."])
+    assert astar(grid, grid.state(0, 0), grid.state(1, 1)).status == NO_PATH
+
+
+def test_dangerous_cells_cost_more_and_are_avoided_when_cheaper():
+    grid = GridGraph.from_strings(["...", "~~~", "..."], dangerous_cost=10.0)
+    r = astar(grid, grid.state(1, 0), grid.state(1, 2))
+    assert r.cost == 2 * math.ceil(13860 * 5.5)  # straight through: (1+10)/2 per half
+    grid = GridGraph.from_strings([".....", ".~~~.", "....."], dangerous_cost=10.0)
+    r = astar(grid, grid.state(1, 0), grid.state(3, 2))
+    assert all(grid.costmap.cost[y, x] == 1 for x, y in grid.path_xy(r.path))
+
+
+@pytest.mark.parametrize("start,goal,message", [
+    ((5, 0), (0, 0), "start state 5 is outside"),
+    ((0, 0), (-1, 0), "goal state -1 is outside"),
+    ((1, 0), (0, 0), "start (1, 0) is on a lethal cell"),
+    ((0, 0), (1, 0), "goal (1, 0) is on a lethal cell"),
+])
+def test_bad_start_or_goal_is_a_clear_error(start, goal, message):
+    grid = GridGraph.from_strings([".#", ".."])
+    s = start[1] * 2 + start[0] if start[0] < 2 else 5
+    g = goal[1] * 2 + goal[0]
+    with pytest.raises(ValueError, match=message.replace("(", r"\(").replace(")", r"\)")):
+        astar(grid, s, g)
+
+
+def test_bad_budget_is_a_clear_error():
+    grid = GridGraph.from_strings(["..."])
+    for bad in (0, -3, 1.5, True):
+        with pytest.raises(ValueError, match="max_expansions"):
+            astar(grid, 0, 2, max_expansions=bad)
+    with pytest.raises(ValueError, match="time_limit"):
+        astar(grid, 0, 2, time_limit=float("nan"))
+
+
+def test_budget_exhausted():
+    grid = GridGraph(np.ones((30, 30)))
+    r = astar(grid, 0, grid.num_states - 1, heuristic=lambda a, b: 0, max_expansions=10)
+    assert r.status == "budget_exhausted" and r.expansions == 10 and r.path == []
+    assert astar(grid, 0, grid.num_states - 1, time_limit=60).success
+
+
+def test_negative_or_nan_costs_are_rejected():
+    with pytest.raises(ValueError, match="negative"):
+        GridGraph(np.array([[1.0, -2.0]]))
+    with pytest.raises(ValueError, match="NaN"):
+        GridGraph(np.array([[1.0, float("nan")]]))
+    with pytest.raises(ValueError, match="cost must be >= 0"):
+        ExplicitGraph([("a", "b", -1)])
+    with pytest.raises(ValueError, match="NaN"):
+        ExplicitGraph([("a", "b", float("nan"))])
+    with pytest.raises(ValueError, match="integer"):
+        ExplicitGraph([("a", "b", 1.5)])

@@ -22,7 +22,7 @@ lab: $(STAMP)
 test: $(STAMP)
 	MPLBACKEND=Agg $(BIN)/python -m pytest tests/ -q
 	$(BIN)/python tools/make_exercises.py --check
-	MPLBACKEND=Agg $(BIN)/python -m pytest -q -p no:cacheprovider --nbval-lax \
+	env -u MPLBACKEND $(BIN)/python -m pytest -q -p no:cacheprovider --nbval-lax \
 		--nbval-current-env --nbval-cell-timeout=300 notebooks/ solutions/ exercises/
 
 ## make demo: plan on a Moving AI map without Jupyter and write a PNG

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 import time
 from pathlib import Path
@@ -55,6 +56,9 @@ def main(argv=None) -> int:
     ap.add_argument("--max-kb", type=int, default=150)
     ap.add_argument("--timeout", type=int, default=600)
     args = ap.parse_args(argv)
+    # The kernel must use the inline backend, or figures are never stored: a
+    # MPLBACKEND=Agg inherited from the shell would silently drop every plot.
+    os.environ.pop("MPLBACKEND", None)
     for p in args.paths:
         path = Path(p)
         nb = nbformat.read(path, as_version=4)

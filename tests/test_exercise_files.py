@@ -1,0 +1,34 @@
+"""exercises/ is generated from solutions/ and is current; stubs replace every solution."""
+
+import subprocess
+import sys
+from pathlib import Path
+
+import nbformat
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "tools"))  # tools/ is scripts, not a package
+from make_exercises import strip_solutions  # noqa: E402
+
+
+def test_exercises_are_current():
+    run = subprocess.run([sys.executable, str(ROOT / "tools" / "make_exercises.py"), "--check"],
+                         capture_output=True, text=True)
+    assert run.returncode == 0, run.stdout + run.stderr
+
+
+def test_every_solution_has_an_exercise_without_the_solution():
+    solutions = sorted((ROOT / "solutions").glob("*.ipynb"))
+    assert solutions
+    for path in solutions:
+        ex = nbformat.read(ROOT / "exercises" / path.name, as_version=4)
+        code = "\n".join(c.source for c in ex.cells if c.cell_type == "code")
+        assert "### BEGIN SOLUTION" not in code and "NotImplementedError" in code, path.name
+        assert all(not c.get("outputs") for c in ex.cells if c.cell_type == "code")
+
+
+def test_strip_solutions_keeps_signature_and_indentation():
+    src = "def f(x):\n    '''doc'''\n    ### BEGIN SOLUTION\n    return x\n    ### END SOLUTION\n"
+    out = strip_solutions(src, "t")
+    assert out.startswith("def f(x):\n    '''doc'''\n    # YOUR CODE HERE\n    raise Not")
+    assert "return x" not in out

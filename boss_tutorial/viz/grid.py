@@ -14,7 +14,7 @@ import math
 
 import matplotlib.pyplot as plt
 import numpy as np
-from matplotlib.colors import ListedColormap
+from matplotlib.colors import ListedColormap, to_rgba
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 
@@ -100,22 +100,21 @@ def draw_grid(ax, grid, *, start=None, goal=None, path=None, OPEN=None, CLOSED=N
         handles.append(Patch(color=COLORS["dangerous"], label="dangerous"))
     if (classes == 2).any():
         handles.append(Patch(color=COLORS["lethal"], label="lethal"))
-    size = _marker_size(ax, grid)
-    layers = [("CLOSED", CLOSED), ("OPEN", OPEN), ("INCONS", INCONS)]
-    for i, (name, states) in enumerate(layers):
+    # OPEN/CLOSED/INCONS and highlights are painted into one RGBA overlay: one imshow,
+    # crisp cell edges, and fast enough to redraw every frame of an animation.
+    overlay = np.zeros((grid.height, grid.width, 4))
+    layers = [("CLOSED", COLORS["CLOSED"], CLOSED), ("OPEN", COLORS["OPEN"], OPEN),
+              ("INCONS", COLORS["INCONS"], INCONS)]
+    layers += [(label, colour, states) for label, (colour, states) in (highlight or {}).items()]
+    for name, colour, states in layers:
         if states is None:
             continue
         xs, ys = _cells(grid, list(states))
         if len(xs):
-            ax.scatter(xs, ys, s=size, marker="s", c=COLORS[name], zorder=1 + i,
-                       linewidths=0, alpha=0.65)
-        handles.append(Patch(color=COLORS[name], alpha=0.65, label=name))
-    for label, (colour, states) in (highlight or {}).items():
-        xs, ys = _cells(grid, list(states))
-        if len(xs):
-            ax.scatter(xs, ys, s=size, marker="s", c=colour, zorder=4, linewidths=0,
-                       alpha=0.65)
-        handles.append(Patch(color=colour, alpha=0.65, label=label))
+            overlay[ys.astype(int), xs.astype(int)] = to_rgba(colour, 0.75)
+        handles.append(Patch(color=colour, alpha=0.75, label=name))
+    if overlay[..., 3].any():
+        ax.imshow(overlay, interpolation="nearest", zorder=1)
     if path:
         xs, ys = _cells(grid, path)
         ax.plot(xs, ys, "-", color=COLORS["path"], lw=2.2, zorder=5)
@@ -149,16 +148,6 @@ def draw_grid(ax, grid, *, start=None, goal=None, path=None, OPEN=None, CLOSED=N
     if legend and handles:
         ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0),
                   fontsize=8, frameon=False)
-
-
-def _marker_size(ax, grid) -> float:
-    """Scatter marker area (points^2) that fills one cell of the axes."""
-    fig = ax.figure
-    bbox = ax.get_position()
-    w_in = fig.get_figwidth() * bbox.width
-    h_in = fig.get_figheight() * bbox.height
-    pts = min(w_in / grid.width, h_in / grid.height) * 72
-    return max(0.5, (pts * 0.98) ** 2)
 
 
 def cell_values(grid, snapshot, names=("g", "rhs"), states=None) -> dict:

@@ -20,7 +20,7 @@ lab: $(STAMP)
 
 ## make test: the whole suite: unit tests, notebooks, exercises and solutions
 test: $(STAMP)
-	MPLBACKEND=Agg $(BIN)/python -m pytest tests/ -q
+	MPLBACKEND=Agg $(BIN)/python -m pytest tests/ boss_tutorial --doctest-modules -q
 	$(BIN)/python tools/make_exercises.py --check
 	env -u MPLBACKEND $(BIN)/python -m pytest -q -p no:cacheprovider --nbval-lax \
 		--nbval-current-env --nbval-cell-timeout=300 notebooks/ solutions/ exercises/

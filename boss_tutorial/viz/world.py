@@ -114,7 +114,7 @@ def draw_zones(distance, r_in: float, r_circ: float, costmap: CostMap, ax=None, 
     if legend:
         handles = [Patch(facecolor=c, edgecolor="0.5", label=n)
                    for c, n in zip(ZONE_COLORS[::-1], ZONE_NAMES[::-1])]
-        _legend_below(ax, handles, ncol=3)
+        _legend_below(ax, handles, ncol=2)
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
     ax.set_aspect("equal")

@@ -40,8 +40,12 @@ def check_multipliers(cost: np.ndarray, what: str = "cost map") -> None:
 
 @dataclass
 class CostMap:
-    """A grid of cost multipliers, row ``y`` then column ``x`` (Moving AI's convention:
-    (0, 0) is the top-left cell when drawn).
+    """A grid of cost multipliers, row ``y`` then column ``x``.
+
+    Cell (x, y) covers ``[x0 + x r, x0 + (x + 1) r] x [y0 + y r, y0 + (y + 1) r]`` in world
+    metres, so the row index grows with world y: maps built from the world (inflation,
+    the world model) are drawn with ``origin="lower"``. Moving AI maps keep their own
+    convention, (0, 0) at the top-left when drawn, as grid drawings show them.
 
     Parameters
     ----------

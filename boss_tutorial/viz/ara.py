@@ -25,11 +25,20 @@ from matplotlib.patches import Patch
 
 from ..search.costs import COST_SCALE
 from ..search.trace import TraceReplay
-from .grid import COLORS, _marker_size, draw_grid
+from .grid import COLORS, draw_grid
 
-#: Colours of the episodes' expansions (none of them the amber of dangerous cells).
-EPISODE_COLORS = ("#4292c6", "#8c6bb1", "#41ab5d", "#d94801", "#737373", "#1d91c0",
-                  "#807dba", "#a6761d", "#e7298a", "#525252")
+#: Colours of the episodes' expansions: none is the amber of dangerous cells, the green of
+#: OPEN or the magenta of INCONS.
+EPISODE_COLORS = ("#4292c6", "#8c6bb1", "#8c510a", "#525252", "#17becf", "#bcbd22",
+                  "#f781bf", "#969696")
+
+
+def cell_marker_size(ax, grid) -> float:
+    """Scatter marker area (points^2) of a square that fills one cell of ``ax``."""
+    fig, bbox = ax.figure, ax.get_position()
+    pts = min(fig.get_figwidth() * bbox.width / grid.width,
+              fig.get_figheight() * bbox.height / grid.height) * 72
+    return max(0.5, pts ** 2)
 
 
 def episode_color(i: int) -> str:
@@ -90,7 +99,7 @@ def draw_episodes(ax, grid, snapshot, replay, *, start=None, goal=None, title=No
     # terrain, path, start and goal from draw_grid; the ARA* layers are drawn here as
     # smaller markers so that the terrain colour stays visible around them
     draw_grid(ax, grid, start=start, goal=goal, path=path, legend=False)
-    size = _marker_size(ax, grid)
+    size = cell_marker_size(ax, grid)
     handles = []
     classes = grid.costmap.classes()
     if (classes == 1).any():

@@ -5,6 +5,7 @@ Everything here works on the graph interface of :mod:`.graph` with integer costs
 when given one. Nothing in this package imports the rest of ``boss_tutorial``.
 """
 
+from .anytime_dstar import AnytimeDStar, SignificantChange
 from .ara_star import ARAStar, ara_star
 from .astar import astar, dijkstra
 from .costs import COST_SCALE, DIAGONAL_COST, INF, STRAIGHT_COST, edge_cost, heuristic_cost
@@ -14,7 +15,7 @@ from .result import BUDGET_EXHAUSTED, NO_PATH, SOLVED, Iteration, PlanResult
 from .trace import Event, Snapshot, Trace, TraceReplay
 
 __all__ = [
-    "ARAStar", "ara_star", "astar", "dijkstra", "COST_SCALE", "DIAGONAL_COST", "INF", "STRAIGHT_COST", "edge_cost",
+    "AnytimeDStar", "SignificantChange", "ARAStar", "ara_star", "astar", "dijkstra", "COST_SCALE", "DIAGONAL_COST", "INF", "STRAIGHT_COST", "edge_cost",
     "heuristic_cost", "EdgeChange", "ExplicitGraph", "Graph", "zero_heuristic",
     "PriorityQueue", "BUDGET_EXHAUSTED", "NO_PATH", "SOLVED", "Iteration", "PlanResult",
     "Event", "Snapshot", "Trace", "TraceReplay",

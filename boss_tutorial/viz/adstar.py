@@ -1,0 +1,198 @@
+"""Drawing for Anytime D* (notebook 04), on top of :mod:`.grid`: it replays traces.
+
+* :func:`adstar_frames` picks the events worth a frame: the published solutions, the
+  moments INCONS is emptied into OPEN, epsilon changes and edge changes, plus evenly spaced
+  expansions;
+* :func:`animate_adstar` animates a trace with the map changing at the event where the
+  obstacle appeared (the planner's graph is the *current* one, so the animation is given
+  the map before and after);
+* :func:`draw_solutions` draws one small panel per published solution (a static
+  companion of the animation);
+* :func:`plot_episodes` plots cost and bound per episode.
+
+Nothing here plans: everything comes from a :class:`~boss_tutorial.search.trace.Trace`.
+"""
+
+from __future__ import annotations
+
+import math
+
+import matplotlib.pyplot as plt
+import numpy as np
+from matplotlib.animation import FuncAnimation
+
+from ..search.costs import COST_SCALE
+from ..search.trace import TraceReplay
+from .grid import draw_snapshot
+
+KEY_EVENTS = ("solution", "open_rekey", "epsilon", "edge_change", "start_moved")
+
+
+def adstar_frames(replay: TraceReplay, max_frames: int = 60) -> list:
+    """Event indices to draw: every key event (see ``KEY_EVENTS``, one per run of edge
+    changes), then evenly spaced expansions up to ``max_frames`` frames in all."""
+    events = replay.events
+    key = []
+    for i, e in enumerate(events):
+        if e.kind in KEY_EVENTS:
+            if e.kind == "edge_change" and i + 1 < len(events) and \
+                    events[i + 1].kind == "edge_change":
+                continue  # a batch of edge changes: one frame, after the last one
+            key.append(i)
+    key = key[:max_frames]
+    expand = [i for i, e in enumerate(events) if e.kind == "expand"]
+    room = max(0, max_frames - len(key))
+    if expand and room:
+        pick = np.linspace(0, len(expand) - 1, min(room, len(expand))).round().astype(int)
+        key += [expand[i] for i in sorted(set(pick))]
+    return sorted(set(key))
+
+
+def _title(snap, what: str) -> str:
+    return f"episode {snap.iteration + 1}, ε = {snap.epsilon:g}: {what}"
+
+
+def _describe(e, grid) -> str:
+    if e is None:
+        return "start"
+    if e.kind == "solution":
+        return f"path published, cost {e['cost'] / COST_SCALE:.2f} m, bound {e['bound']:.3g}"
+    if e.kind == "open_rekey":
+        return f"INCONS moved into OPEN, {len(e['keys'])} states re-keyed"
+    if e.kind == "epsilon":
+        return f"epsilon set to {e['value']:g}"
+    if e.kind == "edge_change":
+        return "edge costs changed"
+    if e.kind == "start_moved":
+        return f"robot moved to {grid.xy(e.state)}"
+    if e.state is not None:
+        return f"{e.kind} {grid.xy(e.state)}"
+    return e.kind
+
+
+def grid_at(maps, i):
+    """The grid to draw at event ``i``: ``maps`` is a list of ``(first_event, grid)``."""
+    current = maps[0][1]
+    for first, grid in maps:
+        if i >= first:
+            current = grid
+    return current
+
+
+def animate_adstar(maps, trace, *, goal=None, start=None, max_frames: int = 60,
+                   figsize=(6.4, 4.2), interval: int = 350) -> FuncAnimation:
+    """Animate an AD* trace: OPEN, CLOSED, INCONS and the published path per frame.
+
+    Parameters
+    ----------
+    maps : GridGraph or list of (int, GridGraph)
+        The map, or the maps to draw from each event index on (e.g. ``[(0, before),
+        (k, after)]`` with ``k`` the first ``edge_change`` event).
+    trace : Trace
+        Recorded by :class:`~boss_tutorial.search.anytime_dstar.AnytimeDStar`.
+    goal, start : state, optional
+        The start follows ``start_moved`` events.
+    max_frames : int
+
+    Returns
+    -------
+    FuncAnimation
+        Each frame's title gives the episode, epsilon and the event shown.
+    """
+    if not isinstance(maps, list):
+        maps = [(0, maps)]
+    replay = TraceReplay(trace)
+    frames = adstar_frames(replay, max_frames)
+    fig, ax = plt.subplots(figsize=figsize)
+
+    def update(k):
+        ax.clear()
+        i = frames[k]
+        snap = replay.at(i)
+        grid = grid_at(maps, i)
+        draw_snapshot(ax, grid, snap, start=start, goal=goal,
+                      title=_title(snap, _describe(snap.last, grid)))
+        return []
+
+    update(0)
+    fig.tight_layout()
+    anim = FuncAnimation(fig, update, frames=len(frames), interval=interval, blit=False)
+    plt.close(fig)
+    return anim
+
+
+def draw_solutions(maps, trace, *, goal=None, start=None, columns: int = 4,
+                   panel_size: float = 2.6, last: int | None = None):
+    """One panel per published solution: OPEN, CLOSED, INCONS just before publishing.
+
+    ``last`` keeps only the last solutions. Returns the figure.
+    """
+    if not isinstance(maps, list):
+        maps = [(0, maps)]
+    replay = TraceReplay(trace)
+    idx = [i for i, e in enumerate(replay.events) if e.kind == "solution"]
+    if last is not None:
+        idx = idx[-last:]
+    rows = max(1, math.ceil(len(idx) / columns))
+    cols = min(columns, max(1, len(idx)))
+    fig, axes = plt.subplots(rows, cols, figsize=(panel_size * cols + 1.3, panel_size * rows),
+                             squeeze=False)
+    for ax in axes.flat:
+        ax.axis("off")
+    for n, (ax, i) in enumerate(zip(axes.flat, idx)):
+        snap = replay.at(i)
+        e = replay.events[i]
+        ax.axis("on")
+        draw_snapshot(ax, grid_at(maps, i), snap, start=start, goal=goal,
+                      legend=(n == len(idx) - 1 or (n + 1) % cols == 0 and n < cols),
+                      title=f"ep. {snap.iteration + 1}, ε = {e['epsilon']:g}\n"
+                            f"cost {e['cost'] / COST_SCALE:.2f} m")
+        ax.set_xticks([])
+        ax.set_yticks([])
+    fig.tight_layout()
+    return fig
+
+
+def plot_episodes(ax, iterations, *, scale: int = COST_SCALE, optimal=None, changes=(),
+                  title: str = "AD*: cost and bound per episode"):
+    """Cost of each episode's path (m), its epsilon and bound, on twin axes.
+
+    Parameters
+    ----------
+    ax : matplotlib Axes
+    iterations : list of Iteration
+        Episodes in order (e.g. the ``iterations`` of several ``plan()`` results).
+    optimal : float, optional
+        Optimal cost (integer units) to draw as a dashed line; a list gives one per
+        episode (the optimum changes with the map).
+    changes : iterable of int
+        Episode numbers (1-based) that follow an edge change: marked by vertical lines.
+    """
+    x = np.arange(1, len(iterations) + 1)
+    cost = [it.cost / scale if it.cost < math.inf else np.nan for it in iterations]
+    ax.plot(x, cost, "o-", color="#d62728", label="published cost (m)")
+    if optimal is not None:
+        opt = optimal if isinstance(optimal, (list, tuple)) else [optimal] * len(x)
+        ax.step(x, [o / scale for o in opt], "--", where="mid", color="gray",
+                label="optimal cost (m)")
+    for c in changes:
+        ax.axvline(c - 0.5, color="#dd3497", lw=1.2, ls=":")
+    ax.set_xlabel("episode")
+    ax.set_ylabel("cost (m)")
+    ax.set_xticks(x)
+    ax2 = ax.twinx()
+    ax2.plot(x, [it.epsilon for it in iterations], "s-", color="#1f4e9c", ms=4,
+             label="ε searched with")
+    ax2.plot(x, [it.bound for it in iterations], "^:", color="#74c476", ms=5,
+             label="bound ε' [edu]")
+    ax2.set_ylabel("ε")
+    ax2.set_ylim(0.9, max(it.epsilon for it in iterations) + 0.2)
+    h1, l1 = ax.get_legend_handles_labels()
+    h2, l2 = ax2.get_legend_handles_labels()
+    if changes:
+        from matplotlib.lines import Line2D
+        h1.append(Line2D([], [], color="#dd3497", ls=":"))
+        l1.append("edge change")
+    ax.legend(h1 + h2, l1 + l2, fontsize=8, loc="upper center", ncol=3, frameon=False,
+              bbox_to_anchor=(0.5, -0.2))
+    ax.set_title(title, fontsize=10)

@@ -1,0 +1,508 @@
+"""Model-predictive trajectory generation: cubic curvature polynomials + Newton shooting.
+
+Reference sections 1.2 and 1.3 (slides: "Trajectory generation"). A trajectory from the
+car's current state (the origin of its own frame, heading 0, curvature ``kappa0``) to a
+goal pose ``(x_f, y_f, theta_f)`` with a given final curvature ``kappa_f`` is described by
+a cubic curvature profile over arc length in *knot form*: the curvature at
+``s = 0, s_f/3, 2 s_f/3, s_f`` is ``kappa0, kappa1, kappa2, kappa3 = kappa_f``. The free
+parameters are ``p = (kappa1, kappa2, s_f)``: three unknowns for three terminal
+constraints, a square problem. Shooting: simulate the vehicle model with ``p``, measure
+the terminal error ``r(p) = goal - end pose`` (heading wrapped), and correct ``p`` with a
+damped Newton step computed from a finite-difference Jacobian, with a backtracking line
+search, until the error is within tolerance.
+
+Boss solved this problem with a model-predictive generator of this kind (Howard and
+Kelly's method, seeded from a lookup table); the knot form, the tolerances and the
+failure reasons here are educational choices [edu], see the reference.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .vehicle import Trajectory, VehicleModel, wrap_angle
+
+#: Failure reasons (the start of :attr:`TrajGenResult.reason`).
+CONVERGED = "converged"
+GOAL_BEHIND = "goal behind the vehicle"
+UNREACHABLE = "unreachable goal"
+CURVATURE_LIMITS = "curvature limits"
+NOT_CONVERGED = "did not converge"
+SINGULAR = "singular Jacobian"
+
+
+def cubic_coefficients(kappa0: float, kappa1: float, kappa2: float, kappa3: float,
+                       s_f: float) -> tuple[float, float, float, float]:
+    """Monomial coefficients ``(a, b, c, d)`` of the cubic through four equally spaced knots.
+
+    ``kappa(s) = a + b s + c s**2 + d s**3`` takes the values ``kappa0..kappa3`` at
+    ``s = 0, s_f/3, 2 s_f/3, s_f``.
+
+    Examples
+    --------
+    >>> a, b, c, d = cubic_coefficients(0.0, 0.1, 0.1, 0.0, 3.0)
+    >>> [round(a + b * s + c * s**2 + d * s**3, 12) for s in (0, 1, 2, 3)]
+    [0.0, 0.1, 0.1, 0.0]
+    """
+    a = kappa0
+    b = -(11 * kappa0 - 18 * kappa1 + 9 * kappa2 - 2 * kappa3) / (2 * s_f)
+    c = 9 * (2 * kappa0 - 5 * kappa1 + 4 * kappa2 - kappa3) / (2 * s_f ** 2)
+    d = -9 * (kappa0 - 3 * kappa1 + 3 * kappa2 - kappa3) / (2 * s_f ** 3)
+    return a, b, c, d
+
+
+@dataclass(frozen=True)
+class CubicCurvature:
+    """A cubic curvature profile in knot form.
+
+    Attributes
+    ----------
+    kappa0, kappa1, kappa2, kappa3 : float
+        Curvature (1/m) at ``s = 0, s_f/3, 2 s_f/3, s_f``; ``kappa0`` and ``kappa3`` are
+        fixed by the start and the goal, ``kappa1`` and ``kappa2`` are free.
+    s_f : float
+        Length of the trajectory (m), free.
+
+    Examples
+    --------
+    >>> p = CubicCurvature(0.05, 0.05, 0.05, 0.05, 10.0)   # an arc of radius 20 m
+    >>> round(p.final_heading(), 12), round(float(p.heading(10.0)), 12)
+    (0.5, 0.5)
+    """
+
+    kappa0: float
+    kappa1: float
+    kappa2: float
+    kappa3: float
+    s_f: float
+
+    @classmethod
+    def from_free(cls, p, kappa0: float, kappa_f: float) -> CubicCurvature:
+        """Build from the free parameters ``p = (kappa1, kappa2, s_f)``."""
+        return cls(float(kappa0), float(p[0]), float(p[1]), float(kappa_f), float(p[2]))
+
+    @property
+    def free(self) -> np.ndarray:
+        """The free parameters ``(kappa1, kappa2, s_f)``."""
+        return np.array([self.kappa1, self.kappa2, self.s_f])
+
+    @property
+    def knots(self) -> np.ndarray:
+        return np.array([self.kappa0, self.kappa1, self.kappa2, self.kappa3])
+
+    def coefficients(self) -> tuple[float, float, float, float]:
+        return cubic_coefficients(self.kappa0, self.kappa1, self.kappa2, self.kappa3, self.s_f)
+
+    def curvature(self, s):
+        """Commanded curvature (1/m) at arc length ``s`` (Horner's rule)."""
+        a, b, c, d = self.coefficients()
+        return a + s * (b + s * (c + s * d))
+
+    def heading(self, s, theta0: float = 0.0):
+        """Closed-form heading: ``theta0 + a s + b s**2/2 + c s**3/3 + d s**4/4``."""
+        a, b, c, d = self.coefficients()
+        return theta0 + s * (a + s * (b / 2 + s * (c / 3 + s * d / 4)))
+
+    def final_heading(self, theta0: float = 0.0) -> float:
+        """Heading at ``s_f`` by Simpson's 3/8 rule (exact for a cubic)."""
+        return theta0 + self.s_f * (self.kappa0 + 3 * self.kappa1 + 3 * self.kappa2
+                                    + self.kappa3) / 8
+
+    def mirrored(self) -> CubicCurvature:
+        """The mirror image in the x axis: every curvature negated, same length."""
+        return CubicCurvature(-self.kappa0, -self.kappa1, -self.kappa2, -self.kappa3, self.s_f)
+
+
+def heuristic_seed(goal, kappa0: float = 0.0, kappa_f: float = 0.0) -> np.ndarray:
+    """Nagy and Kelly's initial guess for ``p = (kappa1, kappa2, s_f)`` (as in Autoware).
+
+    ``s_f = d (dtheta**2 / 5 + 1) + 2 dtheta / 5`` with ``d`` the straight distance to
+    the goal and ``dtheta = |theta_f|``; the intermediate knots lie on the straight line
+    from ``kappa0`` to ``kappa_f``.
+
+    Examples
+    --------
+    >>> heuristic_seed((10.0, 0.0, 0.0)).tolist()
+    [0.0, 0.0, 10.0]
+    """
+    x, y, theta = (float(v) for v in goal)
+    d = math.hypot(x, y)
+    dtheta = abs(float(wrap_angle(theta)))
+    s_f = d * (dtheta ** 2 / 5 + 1) + 2 * dtheta / 5
+    return np.array([(2 * kappa0 + kappa_f) / 3, (kappa0 + 2 * kappa_f) / 3, s_f])
+
+
+def newton_step(p: np.ndarray, r: np.ndarray, residual: Callable[[np.ndarray], np.ndarray],
+                h: np.ndarray, damping: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+    """One damped Newton step on the terminal error, Jacobian by central differences.
+
+    Parameters
+    ----------
+    p : ndarray, shape (n,)
+        Current parameters.
+    r : ndarray, shape (m,)
+        ``residual(p)``, already computed by the caller.
+    residual : callable
+        ``residual(q) -> ndarray (m,)``: goal minus the end state reached with ``q``.
+    h : ndarray, shape (n,)
+        Finite-difference step for each parameter.
+    damping : float
+        Levenberg-Marquardt factor ``lambda`` with Marquardt's scaling:
+        ``dp = -(J^T J + lambda diag(J^T J))^-1 J^T r``; ``0`` gives the plain Newton step
+        ``dp = -J^-1 r`` for a square, regular ``J``.
+
+    Returns
+    -------
+    dp : ndarray, shape (n,)
+        The update (before any line search).
+    J : ndarray, shape (m, n)
+        ``J[:, j] = (residual(p + h_j e_j) - residual(p - h_j e_j)) / (2 h_j)``.
+
+    Raises
+    ------
+    numpy.linalg.LinAlgError
+        If the (damped) normal matrix is singular.
+
+    Examples
+    --------
+    >>> res = lambda q: np.array([4.0 - q[0] ** 2])          # root at q = 2
+    >>> dp, J = newton_step(np.array([1.0]), res(np.array([1.0])), res, np.array([1e-4]))
+    >>> round(float(dp[0]), 6), round(float(J[0, 0]), 6)
+    (1.5, -2.0)
+    """
+    n = len(p)
+    J = np.empty((len(r), n))
+    for j in range(n):
+        e = np.zeros(n)
+        e[j] = h[j]
+        J[:, j] = (residual(p + e) - residual(p - e)) / (2.0 * h[j])
+    JtJ = J.T @ J
+    A = JtJ + damping * np.diag(np.diag(JtJ))
+    dp = np.linalg.solve(A, -(J.T @ r))
+    return dp, J
+
+
+@dataclass
+class Iterate:
+    """One iterate of the shooting method (for tables and animations).
+
+    Attributes
+    ----------
+    params : CubicCurvature
+    trajectory : Trajectory
+    error : ndarray, shape (3,)
+        Goal minus the reached end pose ``(dx [m], dy [m], dtheta [rad])``.
+    step_size : float
+        Line-search factor alpha that produced this iterate (1.0 for the seed).
+    """
+
+    params: CubicCurvature
+    trajectory: Trajectory
+    error: np.ndarray
+    step_size: float = 1.0
+
+
+@dataclass
+class TrajGenResult:
+    """What :meth:`TrajectoryGenerator.solve` returns, on success and failure alike.
+
+    Attributes
+    ----------
+    converged : bool
+    params : CubicCurvature
+        The last iterate (the solution when ``converged``).
+    trajectory : Trajectory or None
+        Its simulation (``None`` only when nothing could be simulated).
+    iterations : int
+        Newton updates made (0 when the seed already meets the tolerance).
+    error : ndarray, shape (3,)
+        Terminal error ``(dx, dy, dtheta)`` of ``params``.
+    reason : str
+        ``"converged"`` or why not: it starts with one of ``"goal behind the vehicle"``,
+        ``"unreachable goal"``, ``"curvature limits"``, ``"did not converge"``,
+        ``"singular Jacobian"``, followed by details.
+    history : list of Iterate
+        The seed and every accepted iterate, in order.
+    goal : tuple
+        ``(x_f, y_f, theta_f)``.
+    rollouts : int
+        Simulations run (the cost of the solve).
+    """
+
+    converged: bool
+    params: CubicCurvature
+    trajectory: Trajectory | None
+    iterations: int
+    error: np.ndarray
+    reason: str
+    history: list = field(default_factory=list)
+    goal: tuple = (0.0, 0.0, 0.0)
+    rollouts: int = 0
+
+    @property
+    def error_norm(self) -> float:
+        """Euclidean norm of the terminal error (m and rad mixed: for display)."""
+        return float(np.linalg.norm(self.error))
+
+
+def _as_goal(goal) -> tuple[float, float, float]:
+    try:
+        x, y, theta = (float(v) for v in goal)
+    except (TypeError, ValueError) as err:
+        raise TypeError(f"goal must be three numbers (x_m, y_m, theta_rad), got {goal!r}") \
+            from err
+    if not all(math.isfinite(v) for v in (x, y, theta)):
+        raise ValueError(f"goal must be finite, got {(x, y, theta)}")
+    return x, y, theta
+
+
+@dataclass
+class TrajectoryGenerator:
+    """Newton shooting for cubic curvature profiles (reference section 1.3).
+
+    Attributes
+    ----------
+    model : VehicleModel
+        The response model simulated by every rollout.
+    tol_xy_m, tol_theta_rad : float
+        Convergence when ``|dx|, |dy| <= tol_xy_m`` and ``|dtheta| <= tol_theta_rad``.
+    max_iter : int
+        Newton updates allowed before the solve reports ``"did not converge"``.
+    h : tuple of float, optional
+        Finite-difference steps for ``(kappa1, kappa2, s_f)``; default ``(1e-4, 1e-4,
+        1e-3)`` for the ideal model and ``(1e-3, 1e-3, 1e-2)`` for ``boss_like``.
+    damping : float
+        Levenberg-Marquardt factor of :func:`newton_step` (small: nearly pure Newton).
+    max_halvings : int
+        Backtracking tries ``alpha = 1, 1/2, ..., 2**-max_halvings``.
+    s_min_factor, s_max_factor : float
+        ``s_f`` must stay within ``(s_min_factor d, s_max_factor d]`` (``d`` = straight
+        distance to the goal): below, the curve cannot reach; above, it loops.
+
+    Examples
+    --------
+    >>> gen = TrajectoryGenerator()
+    >>> res = gen.solve((10.0, 0.0, 0.0))
+    >>> res.converged, res.iterations, res.params.free.round(6).tolist()
+    (True, 0, [0.0, 0.0, 10.0])
+    >>> res = gen.solve((15.0, 4.0, 0.3), kappa0=0.05)
+    >>> res.converged, bool(np.all(np.abs(res.error) <= 1e-3))
+    (True, True)
+    """
+
+    model: VehicleModel = field(default_factory=VehicleModel)
+    tol_xy_m: float = 1e-3
+    tol_theta_rad: float = 1e-3
+    max_iter: int = 25
+    h: tuple | None = None
+    damping: float = 1e-9
+    max_halvings: int = 6
+    s_min_factor: float = 0.5
+    s_max_factor: float = 2.5
+
+    def __post_init__(self):
+        if self.tol_xy_m <= 0 or self.tol_theta_rad <= 0:
+            raise ValueError("tolerances must be positive")
+        if self.max_iter < 0:
+            raise ValueError(f"max_iter must be >= 0, got {self.max_iter}")
+        if self.h is None:
+            self.h = (1e-4, 1e-4, 1e-3) if self.model.mode == "ideal" else (1e-3, 1e-3, 1e-2)
+        self._h = np.asarray(self.h, dtype=float)
+        self._w = np.array([1 / self.tol_xy_m, 1 / self.tol_xy_m, 1 / self.tol_theta_rad])
+
+    # -- simulation -------------------------------------------------------------------
+    def simulate(self, params: CubicCurvature, speed_m_s=5.0) -> Trajectory:
+        """Roll the vehicle model out along the profile ``params``."""
+        exact = params.heading if self.model.mode == "ideal" else None
+        return self.model.rollout(params.curvature, params.s_f, kappa0_per_m=params.kappa0,
+                                  speed_m_s=speed_m_s, heading=exact)
+
+    def end_pose(self, params: CubicCurvature, speed_m_s=5.0) -> np.ndarray:
+        """Final ``(x, y, theta)`` of :meth:`simulate` (cheaper: no cumulative sums)."""
+        exact = params.heading if self.model.mode == "ideal" else None
+        return self.model.end_pose(params.curvature, params.s_f, kappa0_per_m=params.kappa0,
+                                   speed_m_s=speed_m_s, heading=exact)
+
+    # -- solving ----------------------------------------------------------------------
+    def solve(self, goal, kappa0: float = 0.0, kappa_f: float = 0.0, seed=None,
+              speed_m_s=5.0, step: Callable | None = None) -> TrajGenResult:
+        """Find ``p = (kappa1, kappa2, s_f)`` that drives the model to ``goal``.
+
+        Parameters
+        ----------
+        goal : (x_m, y_m, theta_rad)
+            Goal pose in the vehicle frame (the car is at the origin, heading 0).
+        kappa0 : float
+            Curvature the car drives now (1/m).
+        kappa_f : float
+            Curvature wanted at the goal (1/m), e.g. the lane's curvature there.
+        seed : CubicCurvature or array (kappa1, kappa2, s_f), optional
+            Initial guess; default :func:`heuristic_seed`. A lookup table gives a better
+            one (:meth:`boss_tutorial.motion.lut.TrajectoryTable.seed`).
+        speed_m_s : float or callable
+            Speed profile used by the ``boss_like`` model.
+        step : callable, optional
+            Replacement for :func:`newton_step` with the same signature (the exercise
+            plugs the student's step in here).
+
+        Returns
+        -------
+        TrajGenResult
+            ``converged`` is False with a ``reason`` for goals behind the vehicle, inside
+            the minimum turning circle, beyond the curvature limits, or when Newton does
+            not converge within ``max_iter``.
+
+        Raises
+        ------
+        ValueError
+            If the goal, the curvatures or the seed are not finite, the goal is the start
+            (a zero-length request), or the seed's length is not positive.
+        TypeError
+            If the goal is not three numbers.
+        """
+        x_f, y_f, theta_f = _as_goal(goal)
+        kappa0, kappa_f = float(kappa0), float(kappa_f)
+        if not (math.isfinite(kappa0) and math.isfinite(kappa_f)):
+            raise ValueError(f"kappa0 and kappa_f must be finite, got {kappa0}, {kappa_f}")
+        d = math.hypot(x_f, y_f)
+        if d < 1e-6:
+            raise ValueError(f"zero-length request: the goal {(x_f, y_f)} is the start")
+        if seed is None:
+            p = heuristic_seed((x_f, y_f, theta_f), kappa0, kappa_f)
+        else:
+            p = np.array(seed.free if isinstance(seed, CubicCurvature) else seed, dtype=float)
+            if p.shape != (3,) or not np.all(np.isfinite(p)):
+                raise ValueError(f"seed must be 3 finite numbers (kappa1, kappa2, s_f), got {p}")
+            if p[2] <= 0:
+                raise ValueError(f"seed length s_f must be positive, got {p[2]}")
+        step = newton_step if step is None else step
+        goal3 = (x_f, y_f, theta_f)
+        kmax = self.model.params.kappa_max_per_m
+        s_min, s_max = self.s_min_factor * d, self.s_max_factor * d
+        # bring the seed into the feasible box the line search keeps the iterates in
+        p[2] = min(max(p[2], s_min * 1.0001), s_max)
+        p[:2] = np.clip(p[:2], -kmax, kmax)
+
+        def fail(reason, params=None):
+            params = params or CubicCurvature.from_free(p, kappa0, kappa_f)
+            tr = self.simulate(params, speed_m_s)
+            err = self._error(goal3, tr)
+            return TrajGenResult(False, params, tr, 0, err, reason, [Iterate(params, tr, err)],
+                                 goal3, 1)
+
+        # checks that need no iteration
+        if max(abs(kappa0), abs(kappa_f)) > kmax:
+            return fail(f"{CURVATURE_LIMITS}: |kappa0| = {abs(kappa0):.3g} or |kappa_f| = "
+                        f"{abs(kappa_f):.3g} exceeds kappa_max = {kmax:g} 1/m")
+        if x_f <= 0.0:
+            return fail(f"{GOAL_BEHIND}: x_f = {x_f:g} m <= 0; this generator drives forwards")
+        r_min = 1.0 / kmax
+        if math.hypot(x_f, abs(y_f) - r_min) < r_min:
+            return fail(f"{UNREACHABLE}: the goal lies inside the minimum turning circle "
+                        f"(radius {r_min:.2f} m); a forward trajectory would have to loop")
+
+        rollouts = 0
+        theta_ref = theta_f  # the goal heading, unwrapped next to the current iterate's
+
+        def residual(q):
+            """Goal minus the end pose reached with q; the heading error is continuous."""
+            nonlocal rollouts
+            rollouts += 1
+            end = self.end_pose(CubicCurvature.from_free(q, kappa0, kappa_f), speed_m_s)
+            return np.array([x_f - end[0], y_f - end[1], theta_ref - end[2]])
+
+        def iterate(q, alpha=1.0):
+            prm = CubicCurvature.from_free(q, kappa0, kappa_f)
+            tr = self.simulate(prm, speed_m_s)
+            return Iterate(prm, tr, self._error(goal3, tr), alpha)
+
+        history = [iterate(p)]
+        it = 0
+        reason = ""
+        while True:
+            # wrap the heading error once per iteration, not inside the finite differences:
+            # near an error of +-pi a wrapped residual jumps by 2 pi between two rollouts
+            r = history[-1].error
+            theta_ref = float(history[-1].trajectory.theta_rad[-1]) + r[2]
+            if self._within_tolerance(r):
+                reason = CONVERGED
+                break
+            if it >= self.max_iter:
+                reason = f"{NOT_CONVERGED} in {self.max_iter} iterations"
+                break
+            try:
+                dp, _ = step(p, r, residual, self._h, self.damping)
+                dp = np.asarray(dp, dtype=float)
+                if dp.shape != (3,) or not np.all(np.isfinite(dp)):
+                    raise np.linalg.LinAlgError("the Newton step is not finite")
+            except np.linalg.LinAlgError:
+                reason = self._why_singular(history[-1].trajectory, it)
+                break
+            cost = np.linalg.norm(self._w * r)
+            accepted = False
+            alpha = 1.0
+            for _ in range(self.max_halvings + 1):
+                q = p + alpha * dp
+                q[:2] = np.clip(q[:2], -kmax, kmax)
+                if s_min < q[2] <= s_max:
+                    r_q = residual(q)
+                    if np.linalg.norm(self._w * r_q) < cost:
+                        accepted = True
+                        break
+                alpha /= 2
+            if not accepted:
+                reason = self._why_stuck(p + dp, kmax, s_min, s_max, it,
+                                         history[-1].trajectory)
+                break
+            p = q
+            it += 1
+            history.append(iterate(p, alpha))
+        last = history[-1]
+        params, tr = last.params, last.trajectory
+        if reason == CONVERGED and self.model.mode == "ideal":
+            # knots are clipped, but the cubic between them may still turn too sharply
+            peak = float(np.max(np.abs(tr.kappa_per_m)))
+            if peak > kmax * (1 + 1e-6):
+                reason = (f"{CURVATURE_LIMITS}: the solution reaches |kappa| = {peak:.3g} "
+                          f"> kappa_max = {kmax:g} 1/m between its knots")
+        if reason.startswith(NOT_CONVERGED):
+            at_limit = np.any(np.abs(p[:2]) >= kmax * (1 - 1e-9))
+            if at_limit:
+                reason = (f"{CURVATURE_LIMITS}: a knot sits at |kappa| = {kmax:g} 1/m and "
+                          f"the goal is still missed after {it} iterations")
+        return TrajGenResult(reason == CONVERGED, params, tr, it, last.error, reason, history,
+                             goal3, rollouts + len(history))
+
+    # -- helpers ----------------------------------------------------------------------
+    @staticmethod
+    def _error(goal3, tr: Trajectory) -> np.ndarray:
+        return np.array([goal3[0] - tr.x_m[-1], goal3[1] - tr.y_m[-1],
+                         wrap_angle(goal3[2] - tr.theta_rad[-1])])
+
+    def _within_tolerance(self, r) -> bool:
+        return (abs(r[0]) <= self.tol_xy_m and abs(r[1]) <= self.tol_xy_m
+                and abs(r[2]) <= self.tol_theta_rad)
+
+    def _why_singular(self, tr: Trajectory, it: int) -> str:
+        if self.model.mode == "boss_like" and np.max(np.abs(tr.kappa_per_m
+                                                             - tr.kappa_cmd_per_m)) > 1e-3:
+            return (f"{CURVATURE_LIMITS}: the response saturates (curvature, rate or "
+                    f"speed limit) and the Jacobian is singular (iteration {it})")
+        return f"{SINGULAR} at iteration {it}"
+
+    def _why_stuck(self, q, kmax, s_min, s_max, it, tr: Trajectory) -> str:
+        if self.model.mode == "boss_like" and np.max(np.abs(tr.kappa_per_m
+                                                             - tr.kappa_cmd_per_m)) > 1e-3:
+            return (f"{CURVATURE_LIMITS}: the car's response saturates (curvature, rate or "
+                    f"speed limit) and no step reduces the error (iteration {it})")
+        if np.any(np.abs(q[:2]) > kmax):
+            return (f"{CURVATURE_LIMITS}: the Newton step asks for |kappa| > {kmax:g} 1/m "
+                    f"(iteration {it})")
+        if not (s_min < q[2] <= s_max):
+            return (f"{UNREACHABLE}: the Newton step asks for s_f = {q[2]:.3g} m outside "
+                    f"({s_min:.3g}, {s_max:.3g}] m (iteration {it})")
+        return f"{NOT_CONVERGED}: the line search found no decrease (iteration {it})"

@@ -1,0 +1,214 @@
+"""Lookup table of trajectory parameters (reference §2)."""
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from boss_tutorial.motion.lut import (
+    OutsideTable,
+    TrajectoryTable,
+    build_table,
+    load_default_table,
+)
+from boss_tutorial.motion.trajgen import TrajectoryGenerator
+from boss_tutorial.motion.vehicle import VehicleModel, VehicleParams
+
+SETTINGS = settings(max_examples=40, deadline=None, derandomize=True)
+MIRROR = np.array([-1.0, -1.0, 1.0])
+
+
+@pytest.fixture(scope="module")
+def table():
+    return load_default_table()
+
+
+@pytest.fixture(scope="module")
+def small():
+    return build_table([8.0, 12.0, 16.0], [0.0, 2.0, 4.0], np.radians([-30, 0, 30]),
+                       [-0.05, 0.0, 0.05])
+
+
+def test_default_table_facts(table):
+    assert table.model.mode == "ideal"
+    assert table.shape == (10, 11, 13, 9, 1)
+    assert table.n_valid > 0.6 * table.n_entries
+    assert not table.params.flags.writeable  # shared: read-only
+    assert np.all(table.params[~table.valid] == 0.0)
+    assert np.all(table.iterations[~table.valid] == -1)
+
+
+def test_every_entry_re_solved_from_its_own_seed_reaches_its_goal(table):
+    gen = table.generator()
+    for index in zip(*np.nonzero(table.valid)):
+        goal, kappa0, _ = table.goal_of(index)
+        res = gen.solve(goal, kappa0, seed=table.params[index])
+        assert res.converged and res.iterations == 0, (index, res.reason)
+        assert res.params.s_f <= 2.0 * math.hypot(goal[0], goal[1]) + 1e-9  # no loops
+
+
+def test_y0_row_is_mirror_symmetric(table):
+    row = table.params[:, 0]                      # (x, theta, kappa0, v, 3)
+    mirrored = row[:, ::-1, ::-1] * MIRROR
+    np.testing.assert_array_equal(row, mirrored)
+    np.testing.assert_array_equal(table.valid[:, 0], table.valid[:, 0, ::-1, ::-1])
+
+
+def test_query_at_a_grid_node_returns_the_stored_entry(table):
+    rng = np.random.default_rng(3)
+    valid = np.argwhere(table.valid)
+    for index in valid[rng.choice(len(valid), 200, replace=False)]:
+        index = tuple(index)
+        goal, kappa0, _ = table.goal_of(index)
+        for method in ("nearest", "interpolate"):
+            np.testing.assert_array_equal(table.lookup(goal, kappa0, method=method),
+                                          table.params[index])
+
+
+def test_interpolation_between_two_nodes_is_linear(small):
+    i, j = (1, 1, 1, 1, 0), (2, 1, 1, 1, 0)   # x = 12 and x = 16, all else equal
+    assert small.valid[i] and small.valid[j]
+    got = small.lookup((13.0, 2.0, 0.0), 0.0)
+    np.testing.assert_allclose(got, 0.75 * small.params[i] + 0.25 * small.params[j],
+                               atol=1e-12)
+    got = small.lookup((13.1, 2.0, 0.0), 0.0, method="nearest")
+    np.testing.assert_array_equal(got, small.params[i])
+
+
+@SETTINGS
+@given(st.floats(5, 50), st.floats(0, 15), st.floats(-1.5, 1.5), st.floats(-0.16, 0.16),
+       st.sampled_from(["nearest", "interpolate"]))
+def test_mirror_query(x, y, th, k0, method):
+    table = load_default_table()
+    try:
+        p = table.lookup((x, y, th), k0, method=method)
+    except LookupError:
+        with pytest.raises(LookupError):
+            table.lookup((x, -y, -th), -k0, method=method)
+        return
+    q = table.lookup((x, -y, -th), -k0, method=method)
+    np.testing.assert_allclose(q, p * MIRROR, atol=1e-12)
+
+
+def test_table_seed_beats_the_heuristic_seed(table):
+    """Fixed random batch: fewer iterations, at least as many successes."""
+    rng = np.random.default_rng(11)
+    gen = table.generator()
+    stats = {"heuristic": [], "interpolate": [], "nearest": []}
+    for _ in range(80):
+        goal = (rng.uniform(8, 28), rng.uniform(-10, 10), rng.uniform(-1.0, 1.0))
+        k0 = rng.uniform(-0.09, 0.09)
+        stats["heuristic"].append(gen.solve(goal, k0))
+        for method in ("interpolate", "nearest"):
+            stats[method].append(table.solve(goal, k0, method=method, generator=gen)[0])
+    ok = {k: [r.converged for r in v] for k, v in stats.items()}
+    both = np.array(ok["heuristic"]) & np.array(ok["interpolate"]) & np.array(ok["nearest"])
+    assert both.sum() >= 50
+    mean_it = {k: np.mean([r.iterations for r, b in zip(v, both) if b])
+               for k, v in stats.items()}
+    assert sum(ok["interpolate"]) >= sum(ok["heuristic"])
+    assert sum(ok["nearest"]) >= sum(ok["heuristic"])
+    assert mean_it["interpolate"] <= 0.7 * mean_it["heuristic"]  # >= 30 % fewer
+    assert mean_it["nearest"] < mean_it["heuristic"]
+
+
+def test_save_load_round_trip_is_bit_identical(small, tmp_path):
+    path = tmp_path / "t.npz"
+    small.save(path)
+    back = TrajectoryTable.load(path, model=VehicleModel())
+    for name in small.axes:
+        np.testing.assert_array_equal(back.axes[name], small.axes[name])
+    assert back.params.tobytes() == small.params.tobytes()
+    assert back.valid.tobytes() == small.valid.tobytes()
+    assert back.iterations.tobytes() == small.iterations.tobytes()
+    assert back.model == small.model and back.tol_xy_m == small.tol_xy_m
+    with pytest.raises(ValueError, match="different vehicle model"):
+        TrajectoryTable.load(path, model=VehicleModel("boss_like"))
+    with pytest.raises(ValueError, match="different vehicle model"):
+        TrajectoryTable.load(path, model=VehicleModel(n_samples=100))
+    np.savez(tmp_path / "other.npz", a=np.zeros(3))
+    with pytest.raises(ValueError, match="not a trajectory table"):
+        TrajectoryTable.load(tmp_path / "other.npz")
+
+
+def test_small_build_and_its_holes(small):
+    assert small.n_entries == 81 and small.n_valid >= 50
+    # every hole is a goal that even a car with unlimited steering reaches only with
+    # |kappa| > 0.19 1/m (or not at all): the holes are the car's limits, not bad seeds
+    unlimited = TrajectoryGenerator(VehicleModel(params=VehicleParams(kappa_max_per_m=10.0)))
+    for index in np.argwhere(~small.valid):
+        goal, kappa0, _ = small.goal_of(tuple(index))
+        free = unlimited.solve(goal, kappa0)
+        assert not free.converged or np.abs(free.trajectory.kappa_per_m).max() > 0.19, goal
+    np.testing.assert_array_equal(small.params[:, 0], small.params[:, 0, ::-1, ::-1] * MIRROR)
+
+
+def test_queries_outside_the_range(table):
+    with pytest.raises(OutsideTable, match=r"x_m = 60 not in \[5, 50\]"):
+        table.lookup((60.0, 0.0, 0.0))
+    with pytest.raises(ValueError, match=r"\|y_m\| = 20"):
+        table.lookup((20.0, -20.0, 0.0))
+    with pytest.raises(ValueError, match="theta_rad"):
+        table.lookup((20.0, 0.0, 2.5))
+    with pytest.raises(ValueError, match="kappa0_per_m"):
+        table.lookup((20.0, 0.0, 0.0), 0.18)
+    with pytest.raises(ValueError, match="finite"):
+        table.lookup((float("nan"), 0.0, 0.0))
+    with pytest.raises(ValueError, match="method"):
+        table.lookup((20.0, 0.0, 0.0), method="cubic")
+    s = table.seed((60.0, 0.0, 0.0))
+    assert s.source == "heuristic" and "outside the table's range" in s.reason
+    np.testing.assert_allclose(s.params, [0.0, 0.0, 60.0])
+    with pytest.raises(ValueError, match="finite"):
+        table.seed((float("nan"), 0.0, 0.0))
+
+
+def test_a_hole_gives_lookup_error_and_a_heuristic_seed(table):
+    holes = np.argwhere(~table.valid)
+    index = tuple(holes[0])
+    goal, kappa0, _ = table.goal_of(index)
+    with pytest.raises(LookupError, match="no valid table entry"):
+        table.lookup(goal, kappa0, method="nearest")
+    s = table.seed(goal, kappa0, method="nearest")
+    assert s.source == "heuristic" and "no valid table entry" in s.reason
+
+
+def test_holes_are_goals_the_car_cannot_reach(table):
+    """Independent check of the holes: a plain solve from the heuristic seed fails too."""
+    gen = TrajectoryGenerator(max_iter=60, s_max_factor=2.0)
+    holes = np.argwhere(~table.valid)
+    rng = np.random.default_rng(5)
+    for index in holes[rng.choice(len(holes), 60, replace=False)]:
+        goal, kappa0, _ = table.goal_of(tuple(index))
+        assert not gen.solve(goal, kappa0).converged, goal
+
+
+def test_solve_rejects_a_generator_with_another_model(table):
+    with pytest.raises(ValueError, match="model differs"):
+        table.solve((20.0, 2.0, 0.1), generator=TrajectoryGenerator(VehicleModel("boss_like")))
+
+
+def test_build_validates_its_axes():
+    with pytest.raises(ValueError, match="symmetric"):
+        build_table([10.0], [0.0], [0.0, 0.2], [0.0])
+    with pytest.raises(ValueError, match="start at 0"):
+        build_table([10.0], [1.0, 2.0], [0.0], [0.0])
+    with pytest.raises(ValueError, match="increasing"):
+        build_table([10.0, 5.0], [0.0], [0.0], [0.0])
+    with pytest.raises(ValueError, match="positive"):
+        build_table([0.0, 5.0], [0.0], [0.0], [0.0])
+    with pytest.raises(ValueError, match="does not depend on speed"):
+        build_table([10.0], [0.0], [0.0], [0.0], speed_m_s=[1.0, 2.0])
+
+
+def test_boss_like_table_with_a_speed_axis():
+    model = VehicleModel("boss_like")
+    t = build_table([10.0, 15.0], [0.0, 2.0], [-0.2, 0.0, 0.2], [0.0], speed_m_s=[3.0, 8.0],
+                    model=model)
+    assert t.n_valid >= 12  # measured 15 of 24: fast, sharp goals exceed the limits
+    with pytest.raises(ValueError, match="speed_m_s"):
+        t.lookup((12.0, 1.0, 0.1), 0.0)
+    res, seed = t.solve((12.0, 1.0, 0.1), 0.0, speed_m_s=5.0)
+    assert seed.source == "interpolated" and res.converged, res.reason

@@ -1,0 +1,229 @@
+"""Trajectory generation: cubic curvature polynomials and Newton shooting (reference §1)."""
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from boss_tutorial.motion.trajgen import (
+    CURVATURE_LIMITS,
+    GOAL_BEHIND,
+    NOT_CONVERGED,
+    UNREACHABLE,
+    CubicCurvature,
+    TrajectoryGenerator,
+    cubic_coefficients,
+    heuristic_seed,
+    newton_step,
+)
+from boss_tutorial.motion.vehicle import VehicleModel, VehicleParams
+
+SETTINGS = settings(max_examples=40, deadline=None, derandomize=True)
+kappa = st.floats(-0.19, 0.19)
+length = st.floats(2.0, 50.0)
+#: the same generator for a car that could steer without limit: the oracle for failures
+UNLIMITED = TrajectoryGenerator(VehicleModel(params=VehicleParams(kappa_max_per_m=10.0)))
+
+
+@pytest.fixture(scope="module")
+def gen():
+    return TrajectoryGenerator()
+
+
+@SETTINGS
+@given(kappa, kappa, kappa, kappa, length)
+def test_cubic_interpolates_its_knots(k0, k1, k2, k3, s_f):
+    p = CubicCurvature(k0, k1, k2, k3, s_f)
+    np.testing.assert_allclose(p.curvature(np.array([0, s_f / 3, 2 * s_f / 3, s_f])),
+                               [k0, k1, k2, k3], atol=1e-12)
+    assert p.coefficients() == cubic_coefficients(k0, k1, k2, k3, s_f)
+
+
+@SETTINGS
+@given(kappa, kappa, kappa, kappa, length)
+def test_closed_form_heading_matches_numerical_integration(k0, k1, k2, k3, s_f):
+    p = CubicCurvature(k0, k1, k2, k3, s_f)
+    s = np.linspace(0, s_f, 2001)
+    k = p.curvature(s)
+    # composite Simpson on the sampled curvature: exact for a cubic up to rounding
+    h = s[1] - s[0]
+    simpson = h / 3 * (k[0] + k[-1] + 4 * k[1:-1:2].sum() + 2 * k[2:-1:2].sum())
+    assert p.heading(s_f) == pytest.approx(simpson, abs=1e-9)
+    assert p.final_heading() == pytest.approx(p.heading(s_f), abs=1e-9)
+    # the ideal rollout without the closed form (trapezoid on kappa) agrees to O(h^2)
+    m = VehicleModel(n_samples=2001)
+    tr = m.rollout(p.curvature, s_f)
+    assert tr.theta_rad[-1] == pytest.approx(p.heading(s_f), abs=1e-6)
+
+
+def test_heading_jacobian_row_is_analytic(gen):
+    p = CubicCurvature(0.03, 0.08, -0.02, 0.01, 14.0)
+    q = p.free
+
+    def residual(v):
+        end = gen.end_pose(CubicCurvature.from_free(v, p.kappa0, p.kappa3))
+        return np.array([12.0, 3.0, 0.4]) - end
+
+    _, J = newton_step(q, residual(q), residual, np.array([1e-4, 1e-4, 1e-3]))
+    k_sum = p.kappa0 + 3 * p.kappa1 + 3 * p.kappa2 + p.kappa3
+    np.testing.assert_allclose(-J[2], [3 * p.s_f / 8, 3 * p.s_f / 8, k_sum / 8], atol=1e-4)
+
+
+def test_straight_goal_converges_at_once(gen):
+    res = gen.solve((10.0, 0.0, 0.0), seed=(0.0, 0.0, 10.0))
+    assert res.converged and res.iterations == 0 and res.reason == "converged"
+    np.testing.assert_allclose(res.params.free, [0.0, 0.0, 10.0], atol=1e-12)
+    assert len(res.history) == 1
+
+
+def test_circular_arc_recovers_curvature_and_length(gen):
+    R = 20.0
+    goal = (R * math.sin(10 / R), R * (1 - math.cos(10 / R)), 10 / R)
+    res = gen.solve(goal, 1 / R, 1 / R)
+    assert res.converged and res.iterations <= 4
+    assert res.params.kappa1 == pytest.approx(0.05, abs=1e-5)
+    assert res.params.kappa2 == pytest.approx(0.05, abs=1e-5)
+    assert res.params.s_f == pytest.approx(10.0, abs=1e-3)
+
+
+def test_mirror_goals_give_mirrored_parameters(gen):
+    a = gen.solve((15.0, 4.0, 0.3), 0.05)
+    b = gen.solve((15.0, -4.0, -0.3), -0.05)
+    assert a.converged and b.converged and a.iterations == b.iterations
+    np.testing.assert_allclose(b.params.free, a.params.free * [-1, -1, 1], atol=1e-9)
+    assert b.params == a.params.mirrored() or np.allclose(
+        b.params.knots, a.params.mirrored().knots, atol=1e-9)
+
+
+@SETTINGS
+@given(st.floats(8, 25), st.floats(0.5, 6), st.floats(-0.5, 0.5), st.floats(-0.05, 0.05))
+def test_mirror_symmetry_property(x, y, th, k0):
+    g = TrajectoryGenerator()
+    a, b = g.solve((x, y, th), k0), g.solve((x, -y, -th), -k0)
+    assert a.converged == b.converged and a.iterations == b.iterations
+    np.testing.assert_allclose(b.params.free, a.params.free * [-1, -1, 1], atol=1e-7)
+
+
+@SETTINGS
+@given(st.floats(8, 20), st.floats(-6, 6), st.floats(-0.52, 0.52), st.floats(-0.05, 0.05))
+def test_solutions_reach_their_goal(x, y, th, k0):
+    g = TrajectoryGenerator()
+    res = g.solve((x, y, th), k0)
+    if not res.converged:  # then only because the car cannot steer that sharply
+        assert res.reason.startswith(CURVATURE_LIMITS), res.reason
+        free = UNLIMITED.solve((x, y, th), k0)
+        assert free.converged and np.abs(free.trajectory.kappa_per_m).max() > 0.19
+        return
+    assert np.all(np.abs(res.error[:2]) <= g.tol_xy_m) and abs(res.error[2]) <= g.tol_theta_rad
+    # an independent check: a rollout 10x finer, integrating heading numerically
+    fine = VehicleModel(n_samples=2001).rollout(res.params.curvature, res.params.s_f)
+    assert fine.x_m[-1] == pytest.approx(x, abs=2e-3)
+    assert fine.y_m[-1] == pytest.approx(y, abs=2e-3)
+    assert fine.theta_rad[-1] == pytest.approx(th, abs=2e-3)
+
+
+def test_reference_batch_converges_or_fails_for_a_true_reason(gen):
+    # reference §1.3's batch: x 8..20 m, |y| <= 6 m, |theta| <= 30 deg. The reference
+    # solved it without curvature limits; with kappa_max = 0.19 1/m a few goals need more.
+    # Oracle for each failure: the same solve without limits needs |kappa| > kappa_max.
+    unlimited = UNLIMITED
+    rng = np.random.default_rng(7)
+    its = []
+    for _ in range(60):
+        goal = (rng.uniform(8, 20), rng.uniform(-6, 6), rng.uniform(-0.52, 0.52))
+        res = gen.solve(goal)
+        if res.converged:
+            its.append(res.iterations)
+            continue
+        assert res.reason.startswith(CURVATURE_LIMITS), (goal, res.reason)
+        free = unlimited.solve(goal)
+        assert free.converged and np.abs(free.trajectory.kappa_per_m).max() > 0.19, goal
+    assert len(its) >= 40 and np.mean(its) <= 4.5  # measured: 45 converge
+
+
+def test_history_records_every_iterate_and_the_error_decreases(gen):
+    res = gen.solve((18.0, 6.0, 0.6), 0.0)
+    assert res.converged and len(res.history) == res.iterations + 1
+    assert res.history[-1].params == res.params
+    w = gen._w
+    costs = [np.linalg.norm(w * it.error) for it in res.history]
+    assert all(b < a for a, b in zip(costs, costs[1:]))
+    assert res.rollouts > 3 * res.iterations
+
+
+def test_heuristic_seed_is_nagy_kelly():
+    np.testing.assert_allclose(heuristic_seed((3.0, 4.0, -0.5), 0.03, 0.06),
+                               [0.04, 0.05, 5 * (0.25 / 5 + 1) + 0.2])
+
+
+def test_newton_step_solves_a_linear_residual_exactly():
+    A = np.array([[2.0, 1.0, 0.0], [0.0, 3.0, 1.0], [1.0, 0.0, 4.0]])
+    b = np.array([1.0, 2.0, 3.0])
+    res = lambda p: b - A @ p  # noqa: E731
+    p0 = np.zeros(3)
+    dp, J = newton_step(p0, res(p0), res, np.full(3, 1e-3))
+    np.testing.assert_allclose(J, -A, atol=1e-9)
+    np.testing.assert_allclose(p0 + dp, np.linalg.solve(A, b), atol=1e-9)
+
+
+def test_goal_behind_fails_gracefully(gen):
+    res = gen.solve((-5.0, 0.0, 0.0))
+    assert not res.converged and res.reason.startswith(GOAL_BEHIND)
+    assert res.params.s_f > 0 and res.trajectory is not None
+
+
+def test_unreachable_and_curvature_limited_goals(gen):
+    res = gen.solve((1.0, 5.0, 0.0))
+    assert not res.converged and res.reason.startswith(UNREACHABLE)
+    res = gen.solve((8.0, 10.0, -1.0))  # an S-bend far sharper than 0.19 1/m allows
+    assert not res.converged and res.reason.startswith(CURVATURE_LIMITS)
+    res = gen.solve((10.0, 0.0, 0.0), kappa0=0.3)
+    assert not res.converged and res.reason.startswith(CURVATURE_LIMITS)
+    res = TrajectoryGenerator(max_iter=1).solve((18.0, 6.0, 0.6))
+    assert not res.converged and res.reason.startswith(NOT_CONVERGED)
+    assert res.iterations == 1
+
+
+def test_heading_wrap_at_pi():
+    # a U-turn: heading error +-pi at the seed, where a wrapped residual jumps
+    g = TrajectoryGenerator(VehicleModel(params=VehicleParams(kappa_max_per_m=0.4)))
+    a, b = g.solve((10.0, 12.0, math.pi)), g.solve((10.0, 12.0, -math.pi))
+    assert a.converged and b.converged, (a.reason, b.reason)
+    assert a.params.final_heading() == pytest.approx(math.pi, abs=1e-3)
+    np.testing.assert_allclose(a.params.free, b.params.free, atol=1e-9)
+    c, d = g.solve((10.0, 8.0, 2.0)), g.solve((10.0, 8.0, 2.0 - 2 * math.pi))
+    np.testing.assert_allclose(c.params.free, d.params.free, atol=1e-9)
+
+
+def test_bad_input_raises(gen):
+    with pytest.raises(ValueError, match="finite"):
+        gen.solve((float("nan"), 0.0, 0.0))
+    with pytest.raises(ValueError, match="finite"):
+        gen.solve((10.0, 0.0, 0.0), kappa0=float("inf"))
+    with pytest.raises(ValueError, match="zero-length"):
+        gen.solve((0.0, 0.0, 0.0))
+    with pytest.raises(ValueError, match="s_f must be positive"):
+        gen.solve((10.0, 0.0, 0.0), seed=(0.0, 0.0, -1.0))
+    with pytest.raises(ValueError, match="3 finite numbers"):
+        gen.solve((10.0, 0.0, 0.0), seed=(0.0, 0.0))
+    with pytest.raises(TypeError, match="three numbers"):
+        gen.solve((10.0, 0.0))
+    with pytest.raises(ValueError, match="tolerances"):
+        TrajectoryGenerator(tol_xy_m=0.0)
+
+
+def test_boss_like_model():
+    g = TrajectoryGenerator(VehicleModel("boss_like"))
+    res = g.solve((20.0, 3.0, 0.2), 0.0, speed_m_s=5.0)
+    assert res.converged, res.reason
+    tr = res.trajectory
+    assert np.all(np.abs(tr.kappa_per_m) <= 0.19 + 1e-12)
+    rate = np.abs(np.diff(tr.kappa_per_m)) / np.diff(tr.t_s)
+    assert np.all(rate <= 0.1021 + 1e-9)
+    # the same sharp goal is fine at 2 m/s and infeasible at 12 m/s (0.021 1/m allowed)
+    goal = (12.0, 6.0, 0.9)
+    assert g.solve(goal, speed_m_s=2.0).converged
+    res = g.solve(goal, speed_m_s=12.0)
+    assert not res.converged and res.reason.startswith(CURVATURE_LIMITS), res.reason

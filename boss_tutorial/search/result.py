@@ -62,7 +62,10 @@ class PlanResult:
     reason : str
         A sentence for people: why it failed, or how it succeeded.
     scale : int
-        Integer cost units per metre; ``cost_m`` divides by it.
+        Integer cost units per ``unit``; ``cost_m`` divides by it.
+    unit : str
+        What one ``scale`` of cost means for people: ``"m"`` for distances (grids,
+        lattices), ``"s"`` for travel times (the mission planner).
 
     Examples
     --------
@@ -79,6 +82,7 @@ class PlanResult:
     iterations: list = field(default_factory=list)
     reason: str = ""
     scale: int = COST_SCALE
+    unit: str = "m"
 
     @property
     def success(self) -> bool:
@@ -90,7 +94,7 @@ class PlanResult:
 
     @property
     def cost_m(self) -> float:
-        """The path cost in metres (``inf`` when there is no path)."""
+        """The path cost in ``unit`` (metres unless the planner says otherwise)."""
         return self.cost / self.scale
 
     @property
@@ -99,7 +103,7 @@ class PlanResult:
         return [it.expansions for it in self.iterations]
 
     def __repr__(self) -> str:
-        cost = "inf" if self.cost == math.inf else f"{self.cost_m:.4f} m"
+        cost = "inf" if self.cost == math.inf else f"{self.cost_m:.4f} {self.unit}"
         return (
             f"PlanResult(status={self.status!r}, cost={cost}, epsilon={self.epsilon:g}, "
             f"len(path)={len(self.path)}, expansions={self.expansions}, reason={self.reason!r})"

@@ -885,8 +885,9 @@ def load_course(name: str) -> RoadNetwork:
     """The parsed road network of a shipped course: ``"sample"`` or ``"final_event"``.
 
     ``"sample"`` is DARPA's sample RNDF (revision 1.5, 29 March 2007);
-    ``"final_event"`` is the RNDF of the Urban Challenge Final Event (2 November 2007,
-    former George Air Force Base, Victorville, California), the course Boss won on.
+    ``"final_event"`` is the RNDF of the Urban Challenge Final Event (the file is dated
+    2 November 2007; the race ran the next day at the former George Air Force Base,
+    Victorville, California), the course Boss won on.
 
     Examples
     --------

@@ -13,21 +13,14 @@ verified Boss parameter [unverified]. The commanded speed may change by at most
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
+
+from .checks import check_number as _finite
 
 #: 10 mph in m/s
 MPH10 = 4.4704
 
 
-def _finite(name, value, minimum=None):
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise TypeError(f"{name} must be a number, got {type(value).__name__}")
-    if not math.isfinite(value):
-        raise ValueError(f"{name} must be finite, got {value}")
-    if minimum is not None and value < minimum:
-        raise ValueError(f"{name} must be >= {minimum}, got {value}")
-    return float(value)
 
 
 @dataclass(frozen=True)

@@ -33,6 +33,7 @@ from .precedence import (
 from .precedence import REASON_SETTLING as _SETTLING
 from .recovery import ErrorRecovery, ProgressMonitor, RecoveryAction
 from .yielding import ConflictTrack, time_to_clear, yield_gap_ok
+from .checks import check_number as _num
 
 
 class State(str, Enum):
@@ -101,14 +102,6 @@ GOAL_KINDS = ("lane", "stop_line", "intersection_exit", "zone_pose", "parking_sp
               "zone_exit", "u_turn", "recovery")
 
 
-def _num(name, value, minimum=None, allow_inf=False):
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise TypeError(f"{name} must be a number, got {type(value).__name__}")
-    if math.isnan(value) or (math.isinf(value) and not allow_inf):
-        raise ValueError(f"{name} must be finite, got {value}")
-    if minimum is not None and value < minimum:
-        raise ValueError(f"{name} must be >= {minimum}, got {value}")
-    return float(value)
 
 
 @dataclass(frozen=True)

@@ -24,16 +24,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .checks import check_number as _num
 
-def _num(name, value, minimum=None, allow_inf=False):
-    if isinstance(value, bool) or not isinstance(value, (int, float, np.floating)):
-        raise TypeError(f"{name} must be a number, got {type(value).__name__}")
-    value = float(value)
-    if math.isnan(value) or (not allow_inf and math.isinf(value)):
-        raise ValueError(f"{name} must be finite, got {value}")
-    if minimum is not None and value < minimum:
-        raise ValueError(f"{name} must be >= {minimum}, got {value}")
-    return value
+
 
 
 @dataclass(frozen=True)

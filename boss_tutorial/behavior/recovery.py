@@ -22,15 +22,9 @@ import math
 from dataclasses import dataclass
 from typing import Callable, Hashable
 
+from .checks import check_number as _num
 
-def _num(name, value, minimum=None):
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise TypeError(f"{name} must be a number, got {type(value).__name__}")
-    if not math.isfinite(value):
-        raise ValueError(f"{name} must be finite, got {value}")
-    if minimum is not None and value < minimum:
-        raise ValueError(f"{name} must be >= {minimum}, got {value}")
-    return float(value)
+
 
 
 @dataclass(frozen=True)

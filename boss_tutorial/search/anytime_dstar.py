@@ -69,6 +69,7 @@ from .astar import check_budget, validate_endpoints
 from .graph import EdgeChange, check_cost
 from .queue import PriorityQueue
 from .result import BUDGET_EXHAUSTED, NO_PATH, SOLVED, Iteration, PlanResult
+from .greedy import best_successor, greedy_path
 
 INF = math.inf
 ON_SIGNIFICANT = ("raise_epsilon", "replan")
@@ -717,13 +718,7 @@ class AnytimeDStar:
 
     def best_successor(self, s) -> tuple:
         """``(argmin, min)`` over the successors s' of ``s`` of c(s, s') + g(s')."""
-        g = self.g
-        best, best_value = None, INF
-        for s2, c in self.graph.successors(s):
-            v = c + g.get(s2, INF)
-            if v < best_value:
-                best, best_value = s2, v
-        return best, best_value
+        return best_successor(self.graph, self.g, s)
 
     def extract_path(self) -> tuple:
         """Greedily follow argmin c(s, s') + g(s') from s_start to the goal: ``(path, cost)``.
@@ -733,18 +728,7 @@ class AnytimeDStar:
         RuntimeError
             If the walk revisits a state or reaches a dead end.
         """
-        s, path, cost, seen = self.start, [self.start], 0, {self.start}
-        while s != self.goal:
-            s2, value = self.best_successor(s)
-            if s2 is None or value == INF:
-                raise RuntimeError(f"path extraction reached a dead end at {s!r}")
-            if s2 in seen:
-                raise RuntimeError(f"path extraction loops at {s2!r}")
-            cost += value - self.g.get(s2, INF)
-            s = s2
-            seen.add(s)
-            path.append(s)
-        return path, cost
+        return greedy_path(self.graph, self.g, self.start, self.goal)
 
     def next_step(self):
         """Where the robot should move next: argmin c(s_start, s') + g(s') (None at the

@@ -63,6 +63,7 @@ from .astar import check_budget, validate_endpoints
 from .graph import EdgeChange, check_cost
 from .queue import PriorityQueue
 from .result import BUDGET_EXHAUSTED, NO_PATH, SOLVED, Iteration, PlanResult
+from .greedy import best_successor, greedy_path
 
 INF = math.inf
 
@@ -392,17 +393,8 @@ class DStarLite:
         )
 
     def best_successor(self, s) -> tuple:
-        """``(argmin, min)`` over the successors s' of ``s`` of c(s, s') + g(s').
-
-        Ties go to the first successor in the graph's order, so the path is deterministic.
-        """
-        g = self.g
-        best, best_value = None, INF
-        for s2, c in self.graph.successors(s):
-            v = c + g.get(s2, INF)
-            if v < best_value:
-                best, best_value = s2, v
-        return best, best_value
+        """``(argmin, min)`` over the successors s' of ``s`` of c(s, s') + g(s')."""
+        return best_successor(self.graph, self.g, s)
 
     def extract_path(self) -> tuple:
         """Follow argmin c(s, s') + g(s') from the start to the goal; ``(path, cost)``.
@@ -413,18 +405,7 @@ class DStarLite:
             If the walk revisits a state or reaches a dead end (it cannot after a finished
             :meth:`compute_shortest_path` with a finite ``rhs(s_start)``).
         """
-        s, path, cost, seen = self.start, [self.start], 0, {self.start}
-        while s != self.goal:
-            s2, value = self.best_successor(s)
-            if s2 is None or value == INF:
-                raise RuntimeError(f"path extraction reached a dead end at {s!r}")
-            if s2 in seen:
-                raise RuntimeError(f"path extraction loops at {s2!r}")
-            cost += value - self.g.get(s2, INF)
-            s = s2
-            seen.add(s)
-            path.append(s)
-        return path, cost
+        return greedy_path(self.graph, self.g, self.start, self.goal)
 
     def next_step(self):
         """Where the robot should move next (``None`` at the goal or with no path).

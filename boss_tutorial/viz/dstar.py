@@ -21,7 +21,6 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import Patch, Rectangle
 
 from ..search.trace import TraceReplay
-from .animate import frame_events
 from .grid import COLORS, draw_grid, format_value
 
 CONSISTENCY_COLORS = {
@@ -30,8 +29,9 @@ CONSISTENCY_COLORS = {
     "under-consistent": "#fd8d3c",
 }
 U_EDGE = "#006d2c"
-TOUCHED = "#9e9ac8"
+TOUCHED = "#8c6bb1"
 TRAJECTORY = "#1f4e9c"
+PLANNER_NAMES = {"dstar_lite": "D* Lite", "adstar": "AD*", "astar": "A* from scratch"}
 
 
 def consistency(g: float, rhs: float) -> str | None:
@@ -50,11 +50,13 @@ def consistency(g: float, rhs: float) -> str | None:
 
 
 def dstar_cell_texts(grid, snapshot) -> dict:
-    """``{state: "g ..\\nrhs ..\\n[k1; k2]"}`` for every touched free cell (∞ printed as ∞)."""
+    """``{state: "g ..\\nrhs ..\\n[k1; k2]"}`` for every touched cell (infinity printed ∞).
+
+    A lethal cell keeps its numbers too: a cell that was just blocked is the first
+    under-consistent state of the repair.
+    """
     out = {}
     for s in range(grid.num_states):
-        if grid.is_lethal(s):
-            continue
         g, rhs = snapshot.value("g", s), snapshot.value("rhs", s)
         if g == math.inf and rhs == math.inf and s not in snapshot.OPEN:
             continue
@@ -67,7 +69,7 @@ def dstar_cell_texts(grid, snapshot) -> dict:
 
 
 def draw_dstar_state(ax, grid, snapshot, *, start=None, goal=None, path=None, title=None,
-                     legend=True, fontsize=None):
+                     legend=True, fontsize=None, expanded=None):
     """Draw one D* Lite snapshot: consistency colours, U, g/rhs/key texts, last expansion.
 
     Parameters
@@ -81,11 +83,14 @@ def draw_dstar_state(ax, grid, snapshot, *, start=None, goal=None, path=None, ti
         ``start`` is overridden by the snapshot's last ``start_moved`` event.
     path : list, optional
         Defaults to the snapshot's last published solution.
+    expanded : state, optional
+        The state to frame as just expanded (default: the snapshot's last event, if it is
+        an expansion).
     """
     groups = {name: [] for name in CONSISTENCY_COLORS}
     for s in set(snapshot.g) | set(snapshot.rhs) | set(snapshot.OPEN):
         if grid.is_lethal(s):
-            continue
+            continue  # stays black; its numbers are printed in white
         c = consistency(snapshot.value("g", s), snapshot.value("rhs", s))
         if c is not None:
             groups[c].append(s)
@@ -95,17 +100,28 @@ def draw_dstar_state(ax, grid, snapshot, *, start=None, goal=None, path=None, ti
     if path is None and snapshot.solution is not None:
         path = snapshot.solution.data.get("path")
     start = snapshot.start if snapshot.start is not None else start
-    fs = fontsize or max(5, min(8, int(44 / max(grid.width, grid.height))))
-    draw_grid(ax, grid, start=start, goal=goal, path=path, highlight=highlight,
-              values=dstar_cell_texts(grid, snapshot), title=title, legend=False,
-              fontsize=fs)
+    fs = fontsize or max(5, min(8, int(48 / max(grid.width, grid.height))))
+    draw_grid(ax, grid, highlight=highlight, values=dstar_cell_texts(grid, snapshot),
+              title=title, legend=False, fontsize=fs)
+    # path, start and goal drawn light and in the cell corner, so the numbers stay legible
+    if path:
+        xy = np.array([grid.xy(s) for s in path], float)
+        ax.plot(xy[:, 0], xy[:, 1], "-", color=COLORS["path"], lw=3, alpha=0.45, zorder=5)
+    if start is not None:
+        x, y = grid.xy(start)
+        ax.plot(x - 0.32, y - 0.32, "o", ms=8, color=COLORS["start"], mec="white", zorder=8)
+    if goal is not None:
+        x, y = grid.xy(goal)
+        ax.plot(x - 0.32, y - 0.32, "*", ms=12, color=COLORS["goal"], mec="black", zorder=8)
     for s in snapshot.OPEN:
         x, y = grid.xy(s)
         ax.add_patch(Rectangle((x - 0.46, y - 0.46), 0.92, 0.92, fill=False, ec=U_EDGE,
                                lw=1.6, zorder=6.5))
     last = snapshot.last
-    if last is not None and last.kind == "expand":
-        x, y = grid.xy(last.state)
+    if expanded is None and last is not None and last.kind == "expand":
+        expanded = last.state
+    if expanded is not None:
+        x, y = grid.xy(expanded)
         ax.add_patch(Rectangle((x - 0.5, y - 0.5), 1.0, 1.0, fill=False, ec="black", lw=3,
                                zorder=6.6))
     if legend:
@@ -129,19 +145,52 @@ def _grid_for(grids, snapshot):
     return grids[min(max(snapshot.iteration, 0), len(grids) - 1)]
 
 
-def _frame_title(snapshot, n_expanded, k_m):
-    e = snapshot.last
-    what = ""
-    if e is not None and e.kind == "expand":
-        g, rhs = e.data.get("g"), e.data.get("rhs")
-        kind = "over-consistent" if g > rhs else "under-consistent"
-        what = f": expand {kind} state"
-    return (f"ComputeShortestPath call {snapshot.iteration + 1}, expansion {n_expanded}"
-            f"{what}\nk_m = {format_value(k_m)}")
+_BOUNDARIES = ("expand", "solution", "iteration", "edge_change", "start_moved")
+
+
+def dstar_frames(trace, max_frames: int = 60) -> list:
+    """Frames for a D* Lite trace: ``(event index, expanded state or None, caption)``.
+
+    One frame per expansion, showing the bookkeeping once the expansion is *complete*
+    (just before the next expansion or call), plus one frame at the start of every
+    ``plan()`` call (after the edge changes were applied) and one at each solution. With more
+    than ``max_frames``, expansions are picked evenly; call starts are always kept.
+    """
+    events = list(trace.events)
+    boundaries = [i for i, e in enumerate(events) if e.kind in _BOUNDARIES]
+    call_frames, expand_frames = [], []
+    n_expand, call, k_m = 0, 0, 0
+    for b, i in enumerate(boundaries):
+        e = events[i]
+        if e.kind == "iteration":
+            call = e.data.get("index", call) + 1
+            k_m = e.data.get("k_m", 0)
+            what = "starts: the goal alone is in U" if call == 1 else \
+                "starts, after the robot moved and the edge changes were applied"
+            call_frames.append((i, None, f"call {call} of ComputeShortestPath {what}\n"
+                                          f"k_m = {format_value(k_m)}"))
+        elif e.kind == "solution":
+            call_frames.append((i, None, f"call {call} done: rhs(start) = "
+                                         f"{format_value(e.data['cost'])}, the path follows "
+                                         f"argmin c + g\nk_m = {format_value(k_m)}"))
+        elif e.kind == "expand":
+            n_expand += 1
+            end = boundaries[b + 1] - 1 if b + 1 < len(boundaries) else len(events) - 1
+            kind = "over-consistent" if e.data["g"] > e.data["rhs"] else "under-consistent"
+            expand_frames.append((end, e.state, f"call {call}, expansion {n_expand}: "
+                                                f"{kind} state\nk_m = {format_value(k_m)}"))
+    budget = max(1, max_frames - len(call_frames) - 1)
+    if len(expand_frames) > budget:
+        pick = np.linspace(0, len(expand_frames) - 1, budget).round().astype(int)
+        expand_frames = [expand_frames[i] for i in sorted(set(pick))]
+    frames = sorted(call_frames + expand_frames, key=lambda f: (f[0], f[1] is not None))
+    if frames[-1][0] != len(events) - 1:
+        frames.append((len(events) - 1, None, f"after call {call}\nk_m = {format_value(k_m)}"))
+    return frames
 
 
 def animate_dstar(grids, trace, *, start=None, goal=None, max_frames: int = 60,
-                  figsize=(9.5, 6.2), interval: int = 600) -> FuncAnimation:
+                  figsize=(9.5, 6.2), interval: int = 700) -> FuncAnimation:
     """Animate a D* Lite trace expansion by expansion, with g, rhs and key in every cell.
 
     Parameters
@@ -153,7 +202,7 @@ def animate_dstar(grids, trace, *, start=None, goal=None, max_frames: int = 60,
         A full trace of a :class:`~boss_tutorial.search.dstar_lite.DStarLite` run.
     start, goal : state
     max_frames : int
-        At most this many frames (expansions evenly picked, the last event always shown).
+        At most about this many frames (see :func:`dstar_frames`).
 
     Returns
     -------
@@ -161,23 +210,15 @@ def animate_dstar(grids, trace, *, start=None, goal=None, max_frames: int = 60,
         Already closed (no static duplicate); show it with ``viz.to_html(anim)``.
     """
     replay = TraceReplay(trace)
-    frames = frame_events(replay, max_frames, ("expand",))
-    kinds = [e.kind for e in replay.events]
-    n_expand = np.cumsum([k == "expand" for k in kinds])
-    k_m_at = []
-    k_m = 0
-    for e in replay.events:
-        if e.kind == "iteration":
-            k_m = e.data.get("k_m", 0)
-        k_m_at.append(k_m)
+    frames = dstar_frames(trace, max_frames)
     fig, ax = plt.subplots(figsize=figsize)
 
     def update(k):
         ax.clear()
-        i = frames[k]
+        i, expanded, caption = frames[k]
         snap = replay.at(i)
         draw_dstar_state(ax, _grid_for(grids, snap), snap, start=start, goal=goal,
-                         title=_frame_title(snap, int(n_expand[i]), k_m_at[i]))
+                         title=caption, expanded=expanded)
         return []
 
     update(0)
@@ -241,7 +282,7 @@ def draw_robot_step(ax, true_grid, run, step: int, *, goal=None, title=None, leg
     if touched_step is not None and run.steps[touched_step].touched:
         xy = np.array([true_grid.xy(s) for s in run.steps[touched_step].touched], float)
         ax.scatter(xy[:, 0], xy[:, 1], s=_cell_area(ax, true_grid), marker="s", c=TOUCHED,
-                   alpha=0.55, linewidths=0, zorder=2)
+                   alpha=0.85, linewidths=0, zorder=2)
     traj = np.array([true_grid.xy(s) for s in run.trajectory[: step + 1]], float)
     ax.plot(traj[:, 0], traj[:, 1], "-", color=TRAJECTORY, lw=2.0, zorder=4)
     if st.path:
@@ -259,7 +300,8 @@ def draw_robot_step(ax, true_grid, run, step: int, *, goal=None, title=None, leg
     ax.set_yticks([])
     if title is None:
         replans = sum(s.replanned for s in run.steps[: step + 1])
-        title = (f"{run.planner}: move {step}, replans {replans}, "
+        name = PLANNER_NAMES.get(run.planner, run.planner)
+        title = (f"{name}: move {step}, replans {replans}, "
                  f"expansions so far {sum(s.expansions for s in run.steps[: step + 1])}")
     ax.set_title(title, fontsize=10)
     if legend:
@@ -267,7 +309,7 @@ def draw_robot_step(ax, true_grid, run, step: int, *, goal=None, title=None, leg
             Patch(color="#d0d0d0", label="obstacle not yet seen"),
             Patch(color=COLORS["lethal"], label="obstacle sensed"),
             Patch(color=(0.75, 0.8, 0.9, 0.6), label="not sensed yet"),
-            Patch(color=TOUCHED, alpha=0.55, label="expanded by last replan"),
+            Patch(color=TOUCHED, alpha=0.85, label="expanded by last replan"),
             Line2D([], [], color=TRAJECTORY, lw=2, label="driven so far"),
             Line2D([], [], color=COLORS["path"], lw=1.8, ls="--", label="current plan"),
             Line2D([], [], marker="o", ls="", color=COLORS["start"], label="robot"),

@@ -1,0 +1,163 @@
+"""D* Lite against A* from scratch: one replan on big maps, and a robot in unknown terrain.
+
+(a) On a 512 x 512 grid with 20 % random obstacles (fixed seed) and on a Moving AI city map,
+    both planners make the first plan; then the robot drives a quarter of the way and a
+    wall of cells appears across its path a few cells ahead. D* Lite repairs its search;
+    A* plans again from scratch from the robot's cell. Prints expansions, times, the ratio
+    and whether both costs agree. Target: the replan expands >= 5x fewer states.
+(b) The experiment of Koenig & Likhachev's D* Lite paper (AAAI 2002): random grids of
+    several sizes and obstacle densities, a robot that senses its eight neighbours, unit
+    (free) costs, the freespace assumption; the total expansions of D* Lite and of A*
+    replanning from scratch each time the map changes, summed over fixed-seed trials.
+
+Run: ``make benchmarks`` or ``.venv/bin/python benchmarks/bench_dstar_lite.py [--trials N]``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+from pathlib import Path
+
+import numpy as np
+
+from boss_tutorial.search import COST_SCALE, astar
+from boss_tutorial.search.dstar_lite import DStarLite
+from boss_tutorial.sim.unknown_terrain import run_unknown_terrain
+from boss_tutorial.world import GridGraph, read_map, read_scen
+
+ROOT = Path(__file__).resolve().parents[1]
+BENCH = ROOT.parent / "shared" / "benchmarks" / "movingai"
+
+
+def random_world(size: int, density: float, rng) -> np.ndarray:
+    cost = np.where(rng.random((size, size)) < density, np.inf, 1.0)
+    return cost
+
+
+def wall_across(grid: GridGraph, path: list, i: int, half_width: int) -> list:
+    """Cells of a wall through path[i], perpendicular to the path's direction there."""
+    (x0, y0), (x1, y1) = grid.xy(path[i - 1]), grid.xy(path[i])
+    dx, dy = x1 - x0, y1 - y0
+    px, py = -dy, dx  # perpendicular
+    # a diagonal line of lethal cells is closed too: no corner cutting between them
+    cells = [(x1 + k * px, y1 + k * py) for k in range(-half_width, half_width + 1)]
+    return [(x, y) for x, y in cells if 0 <= x < grid.width and 0 <= y < grid.height]
+
+
+def replan_case(name: str, cost: np.ndarray, start: int, goal: int, half_width: int) -> bool:
+    """One row of (a); returns whether the replan met the 5x target."""
+    grid = GridGraph(cost.copy())
+    t0 = time.perf_counter()
+    first_a = astar(grid, start, goal)
+    t_a1 = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    planner = DStarLite(grid, start, goal)
+    first_d = planner.plan()
+    t_d1 = time.perf_counter() - t0
+    path = first_d.path
+    robot = path[len(path) // 4]
+    driven = sum(grid.cost(a, b) for a, b in zip(path[: len(path) // 4], path[1:]))
+    remaining_before = first_d.cost - driven
+    ahead = min(len(path) - 2, len(path) // 4 + 6)
+    cells = [c for c in wall_across(grid, path, ahead, half_width)
+             if grid.state(*c) not in (robot, goal)]
+    t0 = time.perf_counter()
+    planner.move_start(robot)
+    planner.update_edges(grid.block(cells))
+    second_d = planner.plan()
+    t_d2 = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    second_a = astar(grid, robot, goal)
+    t_a2 = time.perf_counter() - t0
+    same = first_a.cost == first_d.cost and second_a.cost == second_d.cost
+    ratio = second_a.expansions / max(1, second_d.expansions)
+    detour = "no path left" if not second_d else \
+        f"{(second_d.cost - remaining_before) / COST_SCALE:+.1f} m"
+    print(f"  {name:<24}{first_d.expansions:>9,}{first_a.expansions:>9,}"
+          f"{t_d1:>7.2f}{t_a1:>7.2f} |{second_d.expansions:>8,}{second_a.expansions:>8,}"
+          f"{t_d2:>7.3f}{t_a2:>7.3f}{ratio:>9.1f}x  {'yes' if ratio >= 5 else 'no':<4}"
+          f"{'yes' if same else 'NO':<6}{detour}")
+    return ratio >= 5
+
+
+def part_a() -> None:
+    print("(a) first plan, then the robot drives 1/4 of the path and a 13-cell wall appears")
+    print("    across the path 6 cells ahead: D* Lite repairs, A* plans from scratch")
+    print(f"  {'':<24}{'first plan':^32}|{'replan':^38}")
+    print(f"  {'map':<24}{'D* exp':>9}{'A* exp':>9}{'D* s':>7}{'A* s':>7} |{'D* exp':>8}"
+          f"{'A* exp':>8}{'D* s':>7}{'A* s':>7}{'A*/D*':>10}  >=5x same  detour")
+    rng = np.random.default_rng(2002)
+    cost = random_world(512, 0.20, rng)
+    cost[:3, :3] = cost[-3:, -3:] = 1.0
+    met = [replan_case("random 512x512 20%", cost, 0, 512 * 512 - 1, half_width=6)]
+    maps = ["cities/Berlin_0_256", "dao/den312d", "dao/lak303d", "random/random512-40-0",
+            "mazes/maze512-1-0"]
+    if not (BENCH / "maps").exists():
+        print(f"  Moving AI data not found at {BENCH}: skipped")
+        return
+    for name in maps:
+        m = read_map(BENCH / "maps" / f"{name}.map")
+        scen = read_scen(BENCH / "scenarios" / f"{name}.map.scen")[-1]  # the longest problem
+        grid = GridGraph.from_movingai(m)
+        met.append(replan_case(f"{m.name}", grid.costmap.cost, grid.state(*scen.start),
+                               grid.state(*scen.goal), half_width=6))
+    print(f"  target >= 5x fewer expansions met on {sum(met)} of {len(met)} maps. D* Lite "
+          f"repairs the states whose\n  cost-to-goal changed: when the wall cuts the one "
+          f"corridor the whole search tree ran through\n  (the maze: no path is left), that "
+          f"is most of the tree, while A* only explores the robot's pocket.")
+
+
+def part_b(sizes, densities, trials: int) -> None:
+    print()
+    print("(b) robot in unknown terrain (Koenig & Likhachev 2002): eight-neighbour sensor, "
+          f"unit costs, {trials} solvable random grids per row, fixed seeds")
+    print(f"  {'size':>5} {'obst.':>6} {'moves':>7} {'replans':>8} {'D* Lite exp.':>13} "
+          f"{'A* exp.':>11} {'A*/D*':>7} {'D* s':>7} {'A* s':>7}  same first cost")
+    for size in sizes:
+        for density in densities:
+            rng = np.random.default_rng(1000 * size + int(100 * density))
+            totals = {"dstar_lite": 0, "astar": 0}
+            secs = {"dstar_lite": 0.0, "astar": 0.0}
+            moves = replans = 0
+            same = True
+            done = 0
+            while done < trials:
+                cost = random_world(size, density, rng)
+                cost[0, 0] = cost[-1, -1] = 1.0
+                world = GridGraph(cost)
+                goal = size * size - 1
+                if not astar(world, 0, goal):
+                    continue  # the paper's experiments use solvable grids
+                done += 1
+                runs = {}
+                for p in totals:
+                    t0 = time.perf_counter()
+                    runs[p] = run_unknown_terrain(world, 0, goal, planner=p,
+                                                  record_touched=False)
+                    secs[p] += time.perf_counter() - t0
+                    totals[p] += runs[p].total_expansions
+                    assert runs[p].reached_goal
+                moves += runs["dstar_lite"].n_moves
+                replans += runs["dstar_lite"].n_replans
+                same &= runs["dstar_lite"].steps[0].cost == runs["astar"].steps[0].cost
+            print(f"  {size:>5} {density:>6.0%} {moves / trials:>7.1f} {replans / trials:>8.1f} "
+                  f"{totals['dstar_lite']:>13,} {totals['astar']:>11,} "
+                  f"{totals['astar'] / totals['dstar_lite']:>6.2f}x "
+                  f"{secs['dstar_lite']:>7.2f} {secs['astar']:>7.2f}  "
+                  f"{'yes' if same else 'NO'}")
+    print("  (moves and replans: means per trial of the D* Lite robot; expansions: totals)")
+
+
+def main(argv=None) -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--trials", type=int, default=15, help="random grids per row of (b)")
+    ap.add_argument("--sizes", type=int, nargs="+", default=[25, 50, 75, 100])
+    ap.add_argument("--densities", type=float, nargs="+", default=[0.25, 0.40])
+    args = ap.parse_args(argv)
+    part_a()
+    part_b(args.sizes, args.densities, args.trials)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,64 @@
+"""Reading a path off a backward search (D* Lite, AD*): follow argmin c(s, s') + g(s').
+
+A backward search stores g(s), the cost from s *to the goal*. The robot at s_start moves
+to the successor s' that minimises c(s, s') + g(s'), and so on until the goal: no parent
+pointers are needed, which is why the start can move freely (Koenig & Likhachev 2002).
+"""
+
+from __future__ import annotations
+
+import math
+
+INF = math.inf
+
+
+def best_successor(graph, g: dict, s) -> tuple:
+    """``(argmin, min)`` over the successors s' of ``s`` of c(s, s') + g(s').
+
+    Ties go to the first successor in the graph's order, so the path is deterministic.
+
+    Examples
+    --------
+    >>> from boss_tutorial.search import ExplicitGraph
+    >>> graph = ExplicitGraph([("s", "a", 1), ("s", "b", 1), ("a", "t", 5), ("b", "t", 2)])
+    >>> best_successor(graph, {"a": 5, "b": 2, "t": 0}, "s")
+    ('b', 3)
+    """
+    best, best_value = None, INF
+    for s2, c in graph.successors(s):
+        v = c + g.get(s2, INF)
+        if v < best_value:
+            best, best_value = s2, v
+    return best, best_value
+
+
+def greedy_path(graph, g: dict, start, goal) -> tuple:
+    """Follow argmin c(s, s') + g(s') from ``start`` to ``goal``; return ``(path, cost)``.
+
+    ``cost`` is the sum of the edge costs walked.
+
+    Raises
+    ------
+    RuntimeError
+        If the walk revisits a state or reaches a dead end (it cannot once the search has
+        finished with a finite cost at the start).
+
+    Examples
+    --------
+    >>> from boss_tutorial.search import ExplicitGraph
+    >>> graph = ExplicitGraph([("s", "a", 1), ("s", "b", 1), ("a", "t", 5), ("b", "t", 2)])
+    >>> greedy_path(graph, {"a": 5, "b": 2, "t": 0}, "s", "t")
+    (['s', 'b', 't'], 3)
+    """
+    s, path, cost, seen = start, [start], 0, {start}
+    while s != goal:
+        s2, value = best_successor(graph, g, s)
+        if s2 is None or value == INF:
+            raise RuntimeError(f"path extraction reached a dead end at {s!r}")
+        if s2 in seen:
+            raise RuntimeError(f"path extraction loops at {s2!r}")
+        cost += value - g.get(s2, INF)
+        s = s2
+        seen.add(s)
+        path.append(s)
+    return path, cost

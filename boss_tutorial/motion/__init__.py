@@ -3,9 +3,22 @@
 Modules: :mod:`.vehicle` (kinematic bicycle model and a simple response model),
 :mod:`.trajgen` (cubic curvature polynomials, Newton shooting), :mod:`.lut` (lookup table
 of pre-computed parameters that seeds the shooting), :mod:`.velocity` (velocity profiles
-and the choice of the fastest safe one).
+and the choice of the fastest safe one), :mod:`.lattice` (the (x, y, theta, v) state lattice
+for parking lots and error recovery, searched with AD*).
 """
 
+from .lattice import (
+    FORWARD,
+    REVERSE,
+    STOPPED,
+    Lattice,
+    LatticeGraph,
+    ParkingPlan,
+    Primitive,
+    car_lattice,
+    plan_parking,
+    recovery_goals,
+)
 from .lut import OutsideTable, TableSeed, TrajectoryTable, build_table, load_default_table
 from .trajgen import (
     CubicCurvature,
@@ -54,4 +67,6 @@ __all__ = ["MODES", "CubicCurvature", "Iterate", "OutsideTable", "TableSeed", "T
            "VelocityProfile", "candidate_profiles", "check_profile", "choose_profile",
            "constant_profile", "lateral_speed_cap", "linear_profile", "linear_ramp_profile",
            "speed_envelope", "standstill_profile", "time_optimal_speed",
-           "trapezoid_peak_speed", "trapezoidal_profile"]
+           "trapezoid_peak_speed", "trapezoidal_profile", "FORWARD", "REVERSE", "STOPPED",
+           "Lattice", "LatticeGraph", "ParkingPlan", "Primitive", "car_lattice",
+           "plan_parking", "recovery_goals"]

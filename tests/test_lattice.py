@@ -1,0 +1,364 @@
+"""The (x, y, theta, v) lattice: primitives, edges, heuristics and AD* on it.
+
+Oracle: an explicit networkx graph of the whole lattice on small maps, built here from
+the primitives' cell lists with the edge-cost rule of boss_spec.md section 5.3 written
+out again (not with LatticeGraph's padded flat arrays), searched with Dijkstra.
+"""
+
+from __future__ import annotations
+
+import math
+
+import networkx as nx
+import numpy as np
+import pytest
+
+from boss_tutorial.motion.lattice import (
+    FORWARD,
+    NUM_HEADINGS,
+    REVERSE,
+    STOPPED,
+    LatticeGraph,
+    _pose_on_curve,
+    car_lattice,
+    plan_parking,
+    recovery_goals,
+    solve_turn,
+)
+from boss_tutorial.search import AnytimeDStar, astar
+from boss_tutorial.search.costs import COST_SCALE, edge_cost
+from boss_tutorial.world.costmap import CostMap
+from boss_tutorial.world.inflation import Box, Footprint, inflate, obstacle_map
+
+SMALL_CAR = Footprint(2.0, 1.0, 0.5, "rear_axle")
+
+
+@pytest.fixture(scope="module")
+def small_lattice():
+    return car_lattice(1.0, footprint=SMALL_CAR, hfs_cap_s=6.0)
+
+
+@pytest.fixture(scope="module")
+def car_lattice_1m():
+    return car_lattice(1.0, hfs_cap_s=10.0)
+
+
+# -- primitives ------------------------------------------------------------------------------
+def test_solve_turn_reaches_its_end_pose():
+    for th0, th1, x, y in [(0.0, 0.4636, 4.0, 1.0), (0.0, -0.4636, 4.0, -1.0),
+                           (0.7854, 1.1071, 2.0, 3.0), (0.0, math.pi / 2, 9.0, 7.0)]:
+        sol = solve_turn(th0, th1, x, y, 5.0)
+        assert sol is not None
+        sf, l, kappa, length = sol
+        assert l >= 0 and abs(kappa) <= 1 / 5.0 + 1e-12
+        ex, ey, eth = _pose_on_curve(length, th0, sf, l, kappa, length)
+        assert (ex, ey) == pytest.approx((x, y), abs=1e-9)
+        assert math.remainder(eth - th1, 2 * math.pi) == pytest.approx(0.0, abs=1e-9)
+    assert solve_turn(0.0, 0.4636, 1.0, 0.2, 5.0) is None   # too tight for radius 5
+
+
+@pytest.mark.parametrize("resolution", [0.5, 1.0])
+def test_primitives_are_car_like_and_end_on_the_lattice(resolution):
+    lat = car_lattice(resolution)
+    r = resolution
+    assert len(lat.primitives) == 16 * 8
+    assert [len(ps) for ps in lat.by_start] == [8] * 16
+    for p in lat.primitives:
+        assert (p.dx, p.dy) != (0, 0)                       # no turn in place
+        assert abs(p.kappa) <= 0.19 + 1e-12
+        x, y, th = p.poses[-1]
+        assert (x, y) == pytest.approx((p.dx * r, p.dy * r), abs=1e-9)
+        assert th == pytest.approx(lat.angles[p.end_heading], abs=1e-9)
+        assert p.poses[0, :2] == pytest.approx((0, 0), abs=1e-9)
+        assert p.poses[0, 2] == pytest.approx(lat.angles[p.start_heading], abs=1e-9)
+        steps = np.diff(p.poses[:, :2], axis=0)
+        dist = np.hypot(steps[:, 0], steps[:, 1])
+        assert dist.sum() == pytest.approx(p.length_m, rel=1e-3)
+        assert dist.max() <= r / 4 + 1e-9
+        # the car moves along its heading (forward) or against it (reverse)
+        sign = 1.0 if p.direction == FORWARD else -1.0
+        mid = 0.5 * (p.poses[1:, 2] + p.poses[:-1, 2])
+        mid = np.where(np.abs(p.poses[1:, 2] - p.poses[:-1, 2]) > math.pi, mid + math.pi, mid)
+        along = sign * (steps[:, 0] * np.cos(mid) + steps[:, 1] * np.sin(mid))
+        assert np.all(along > 0.99 * dist)
+        speed = 2.0 if p.direction == FORWARD else 1.0
+        mult = 1.0 if p.direction == FORWARD else 3.0
+        assert p.base_cost == edge_cost(p.length_m / speed, mult)
+        cells = {tuple(c) for c in p.center_cells}
+        assert (0, 0) in cells and (p.dx, p.dy) in cells
+    # every forward primitive has its reverse: the same curve driven backwards
+    fwd = {(p.start_heading, p.end_heading, p.dx, p.dy) for p in lat.primitives
+           if p.direction == FORWARD}
+    rev = {(p.end_heading, p.start_heading, -p.dx, -p.dy) for p in lat.primitives
+           if p.direction == REVERSE}
+    assert fwd == rev
+    # headings k + 4 are the 90 degree rotations of heading k
+    for k in range(NUM_HEADINGS):
+        a = sorted((p.direction, p.end_heading - k, p.dx, p.dy) for p in lat.by_start[k])
+        b = sorted((p.direction, p.end_heading - k - 4, p.dy, -p.dx)
+                   for p in lat.by_start[(k + 4) % 16])
+        a = [(d, e % 16, x, y) for d, e, x, y in a]
+        b = [(d, e % 16, x, y) for d, e, x, y in b]
+        assert sorted(a) == sorted(b)
+
+
+def test_footprint_cells_cover_the_car():
+    lat = car_lattice(0.5)
+    cells = {tuple(c) for c in lat.pose_cells[0]}
+    # rear axle at the centre of cell (0, 0): the car spans x in [-1.0, 4.1], y in [-1, 1]
+    xs = sorted({c[0] for c in cells})
+    ys = sorted({c[1] for c in cells})
+    assert (xs[0], xs[-1], ys[0], ys[-1]) == (-2, 8, -2, 2)
+    assert len(cells) == 11 * 5
+
+
+# -- the oracle --------------------------------------------------------------------------------
+def oracle_graph(lat, cost, lethal):
+    """Every edge of the lattice on the map, from the primitives' cell lists."""
+    h, w = cost.shape
+    G = nx.DiGraph()
+    pen = lat.switch_penalty
+    for ix in range(w):
+        for iy in range(h):
+            for p in lat.primitives:
+                cc = p.center_cells + (ix, iy)
+                fc = p.footprint_cells + (ix, iy)
+                if not all(0 <= x < w and 0 <= y < h for x, y in np.vstack([cc, fc])):
+                    continue
+                m = max(cost[y, x] for x, y in cc)
+                if m == math.inf or any(lethal[y, x] for x, y in fc):
+                    continue
+                c = p.base_cost if m == 1 else math.ceil(p.base_cost * m - 1e-9)
+                end = (ix + p.dx, iy + p.dy, p.end_heading)
+                for iv in (FORWARD, REVERSE):
+                    cost_uv = c + (pen if iv != p.direction else 0)
+                    for v in (end + (p.direction,), end + (STOPPED,)):
+                        u = (ix, iy, p.start_heading, iv)
+                        if cost_uv < G.get_edge_data(u, v, {"w": math.inf})["w"]:
+                            G.add_edge(u, v, w=cost_uv)
+    return G
+
+
+def random_map(seed, w=10, h=10):
+    rng = np.random.default_rng(seed)
+    cost = np.ones((h, w))
+    cost[rng.random((h, w)) < 0.08] = math.inf
+    cost[rng.random((h, w)) < 0.15] = 2.5
+    return CostMap(cost, resolution=1.0)
+
+
+def free_state(graph, rng, iv=FORWARD):
+    while True:
+        s = graph.state(int(rng.integers(graph.width)), int(rng.integers(graph.height)),
+                        int(rng.integers(16)), iv)
+        if not graph.collides(s):
+            return s
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_edges_heuristics_and_adstar_against_networkx(small_lattice, seed):
+    lat = small_lattice
+    cm = random_map(seed)
+    G = oracle_graph(lat, cm.cost, np.isinf(cm.cost))
+    graph = LatticeGraph(lat, cm)
+    # 1. the graph's edges are exactly the oracle's, both ways
+    for u in list(G.nodes)[::7]:
+        s = graph.state(*u)
+        got = {graph.coords[v]: c for v, c in graph.successors(s)}
+        assert got == {v: d["w"] for v, d in G[u].items()}
+        got = {graph.coords[v]: c for v, c in graph.predecessors(s)}
+        assert got == {v: d["w"] for v, d in G.pred[u].items()}
+    rng = np.random.default_rng(seed)
+    start = free_state(graph, rng)
+    start_c = graph.coords[start]
+    dist = nx.single_source_dijkstra_path_length(G, start_c, weight="w")
+    # 2. admissible and consistent from the vehicle (AD*'s use: h(s_start, s))
+    for mode in ("max", "2d", "fs"):
+        graph.heuristic_mode = mode
+        h = {u: graph.heuristic(start, graph.state(*u)) for u in G.nodes}
+        for u, d in dist.items():
+            assert h[u] <= d, (mode, u)
+        for u, v, d in G.edges(data="w"):
+            assert h[v] <= h[u] + d, (mode, u, v)
+    graph.heuristic_mode = "max"
+    # 3. AD* at epsilon = 1 (and from epsilon = 3) finds the Dijkstra cost
+    goals = [u for u, d in sorted(dist.items(), key=lambda t: (t[1], t[0]))
+             if u[3] == STOPPED and d > 0]
+    goal_c = goals[len(goals) // 2]
+    goal = graph.state(*goal_c)
+    for eps in (1.0, 3.0):
+        planner = AnytimeDStar(graph, start, goal, epsilon=eps)
+        r = planner.plan()
+        assert r.status == "solved" and r.cost == dist[goal_c] and r.epsilon == 1.0
+        assert sum(graph.cost(a, b) for a, b in zip(r.path, r.path[1:])) == r.cost
+        for it in r.iterations:
+            assert it.cost <= it.bound * dist[goal_c] + 1e-6
+    # 4. admissible towards a fixed goal too (A*'s use: h(s, s_goal)) and A* agrees
+    to_goal = nx.single_source_dijkstra_path_length(G.reverse(copy=False), goal_c, weight="w")
+    for u, d in to_goal.items():
+        assert graph.heuristic(graph.state(*u), goal) <= d
+    assert astar(graph, start, goal).cost == dist[goal_c]
+    # 5. an obstacle appears on the path: the repaired AD* equals a fresh Dijkstra
+    path_cells = [graph.coords[s][:2] for s in r.path[1:-1]]
+    x, y = path_cells[len(path_cells) // 2]
+    new = cm.cost.copy()
+    new[y, x] = math.inf
+    changes = graph.update_map(CostMap(new, 1.0))
+    assert changes and all(ch.new != ch.old for ch in changes)
+    planner.update_edges(changes)
+    r2 = planner.plan()
+    G2 = oracle_graph(lat, new, np.isinf(new))
+    for u in [graph.coords[s] for s in range(0, len(graph.coords), 5)]:
+        got = {graph.coords[v]: c for v, c in graph.successors(graph.state(*u))}
+        assert got == {v: d["w"] for v, d in G2[u].items()} if u in G2 else got == {}
+    try:
+        best = nx.dijkstra_path_length(G2, start_c, goal_c, weight="w")
+    except (nx.NetworkXNoPath, nx.NodeNotFound):
+        best = math.inf
+    if best == math.inf:
+        assert r2.status == "no_path"
+    else:
+        assert r2.status == "solved" and r2.cost == best
+        g2 = LatticeGraph(lat, CostMap(new, 1.0))   # ids are per graph: number again
+        fresh = AnytimeDStar(g2, g2.state(*start_c), g2.state(*goal_c), epsilon=1.0).plan()
+        assert fresh.cost == best
+
+
+def test_free_space_cost_equals_hfs(car_lattice_1m):
+    lat = car_lattice_1m
+    graph = LatticeGraph(lat, CostMap(np.ones((64, 64))), heuristic="fs")
+    rng = np.random.default_rng(5)
+    checked = 0
+    for th, iv in [(0, FORWARD), (1, FORWARD), (6, REVERSE), (11, FORWARD)]:
+        start = graph.state(32, 32, th, iv)
+        # reachable targets with d_FS <= cap, from the table (rotated for headings >= 4)
+        table = lat.hfs_table(th % 4, iv)
+        keys = sorted(table)
+        for i in rng.choice(len(keys), size=4, replace=False):
+            dx, dy, j, v = keys[i]
+            for _ in range(th // 4):
+                dx, dy = -dy, dx
+            j = (j + 4 * (th // 4)) % 16
+            goal = graph.state(32 + dx, 32 + dy, j, v)
+            if goal == start:
+                continue
+            r = astar(graph, start, goal)
+            assert r.cost == graph.h_fs(start, goal) == table[keys[i]]
+            assert graph.h_2d(start, goal) <= r.cost
+            checked += 1
+    assert checked >= 12
+    # beyond the cap h_FS falls back to max(cap, Euclidean): still below the true cost
+    start, far = graph.state(32, 32, 0, FORWARD), graph.state(10, 32, 8, STOPPED)
+    r = AnytimeDStar(graph, start, far, epsilon=2.0).plan()
+    assert graph.h_fs(start, far) == max(lat.hfs_cap, lat.euclidean_cost(-22, 0)) < r.cost
+    assert lat.hfs_table(0, FORWARD).get((-22, 0, 8, STOPPED)) is None  # beyond the cap
+
+
+def test_heuristic_max_expands_fewest_on_a_u_shaped_obstacle(car_lattice_1m):
+    om = obstacle_map([Box(20, 14, 0, 1, 14), Box(15.5, 7.5, 0, 10, 1), Box(15.5, 20.5, 0, 10, 1)],
+                      32, 28, 1.0)
+    counts, costs = {}, set()
+    for mode in ("max", "2d", "fs"):
+        graph = LatticeGraph(car_lattice_1m, om, heuristic=mode)
+        r = astar(graph, graph.snap(14.5, 14.5, 0.0), graph.snap(27.5, 14.5, 0.0, STOPPED))
+        counts[mode] = r.expansions
+        costs.add(r.cost)
+    assert len(costs) == 1
+    assert counts["max"] <= min(counts["2d"], counts["fs"])
+
+
+# -- footprint, reverse parking ----------------------------------------------------------------
+def gap_map(gap_m):
+    lo, hi = 6.0 - gap_m / 2, 6.0 + gap_m / 2
+    return obstacle_map([Box(8.0, lo / 2, 0, 0.5, lo), Box(8.0, (12 + hi) / 2, 0, 0.5, 12 - hi)],
+                        16.0, 12.0, 0.5)
+
+
+@pytest.mark.parametrize("gap, car, passes", [
+    (1.8, Footprint(reference="rear_axle"), False),
+    (3.0, Footprint(reference="rear_axle"), True),
+    (1.8, Footprint(0.1, 0.1, 0.05, "rear_axle"), True),   # a point robot wrongly passes
+])
+def test_footprint_matters(gap, car, passes):
+    lat = car_lattice(0.5, footprint=car, hfs_cap_s=4.0)
+    plan = plan_parking(gap_map(gap), (2.25, 6.25, 0.0), (11.75, 6.25, 0.0), lattice=lat,
+                        epsilon=2.0)
+    assert plan.result.status == ("solved" if passes else "no_path")
+    if passes:
+        xs = plan.poses[:, 0]
+        assert xs.min() < 8.0 < xs.max()
+
+
+def slot_lot():
+    walls = [Box(7.75, 12.5, 0, 0.5, 7.0), Box(11.25, 12.5, 0, 0.5, 7.0)]
+    return obstacle_map(walls, 20.0, 16.0, 0.5)
+
+
+def test_reverse_parking_backs_in():
+    lat = car_lattice(0.5, hfs_cap_s=8.0)
+    om = slot_lot()
+    cm = inflate(om, lat.footprint, dangerous_cost=2.0, k_decay=2.0)
+    goal = (9.75, 13.25, -math.pi / 2)     # facing out of the dead-end slot
+    plan = plan_parking(cm, (4.25, 4.25, 0.0), goal, lattice=lat, obstacles=om)
+    r = plan.result
+    assert r.status == "solved" and r.epsilon == 1.0
+    prims = plan.graph.path_primitives(r.path)
+    assert prims[-1].direction == REVERSE
+    reverse = [p for p in prims if p.direction == REVERSE]
+    assert sum(p.length_m for p in reverse) >= 3.0
+    # the cost includes the reverse multiplier: each reverse edge >= 3 x length / 1 m/s
+    for u, v in zip(r.path, r.path[1:]):
+        p = plan.graph.edge_primitive(u, v)
+        if p.direction == REVERSE:
+            assert plan.graph.cost(u, v) >= 3.0 * p.length_m * COST_SCALE
+    assert r.cost == sum(plan.graph.cost(u, v) for u, v in zip(r.path, r.path[1:]))
+    assert plan.snap_error[0] <= 0.5 * math.sqrt(2) * 0.25 + 1e-9 and plan.snap_error[1] < 1e-9
+    assert plan.poses[-1, 3] == -1.0
+    # a car that cannot reverse cannot park facing out
+    forward_only = car_lattice(0.5, hfs_cap_s=8.0, reverse=False)
+    plan2 = plan_parking(cm, (4.25, 4.25, 0.0), goal, lattice=forward_only, obstacles=om,
+                         max_expansions=60000)
+    assert plan2.result.status == "no_path"
+
+
+# -- bad input -------------------------------------------------------------------------------
+def test_bad_input_gives_clear_errors(small_lattice):
+    cm = CostMap.from_strings(["......", "......", "......", "......", ".....#"])
+    with pytest.raises(ValueError, match="goal state .* is in collision"):
+        plan_parking(cm, (1.5, 2.5, 0.0), (5.5, 4.5, 0.0), lattice=small_lattice)
+    with pytest.raises(ValueError, match="start_pose must be three finite numbers"):
+        plan_parking(cm, (math.nan, 2.5, 0.0), (3.5, 2.5, 0.0), lattice=small_lattice)
+    with pytest.raises(ValueError, match="lies outside the map"):
+        plan_parking(cm, (1.5, 2.5, 0.0), (30.5, 2.5, 0.0), lattice=small_lattice)
+    with pytest.raises(ValueError, match="start_direction"):
+        plan_parking(cm, (1.5, 2.5, 0.0), (3.5, 2.5, 0.0), lattice=small_lattice,
+                     start_direction="sideways")
+    with pytest.raises(ValueError, match="resolution 0.5 m differs from the lattice"):
+        LatticeGraph(small_lattice, CostMap(np.ones((4, 4)), resolution=0.5))
+    with pytest.raises(ValueError, match="heuristic must be one of"):
+        LatticeGraph(small_lattice, cm, heuristic="octile")
+    graph = LatticeGraph(small_lattice, cm)
+    with pytest.raises(ValueError, match="not a state id"):
+        graph.validate_state(99, "start")
+    with pytest.raises(ValueError, match="outside"):
+        graph.state(6, 0, 0)
+    with pytest.raises(ValueError, match="itheta"):
+        graph.state(1, 1, 16)
+    s = graph.state(1, 2, 0)
+    before = graph.costmap
+    with pytest.raises(ValueError, match="must have the shape"):
+        graph.update_map(CostMap(np.ones((3, 3))))
+    assert graph.costmap is before and graph.successors(s)
+    with pytest.raises(ValueError, match="resolution must be a positive"):
+        car_lattice(-1.0)
+    with pytest.raises(ValueError, match="level must be an integer >= 1"):
+        recovery_goals((0, 0, 0), 0)
+
+
+def test_recovery_goals_escalate():
+    g1 = recovery_goals((5.0, 5.0, math.pi / 2), 1)
+    g3 = recovery_goals((5.0, 5.0, math.pi / 2), 3, ahead_m=8.0)
+    assert g1[0] == pytest.approx((5.0, 15.0, math.pi / 2))
+    assert len(g3) == 4 and g3[-1][:2] == (5.0, 5.0)
+    assert abs(math.remainder(g3[-1][2] - (-math.pi / 2), 2 * math.pi)) < 1e-12
+    assert g3[1] == pytest.approx((2.0, 13.0, math.pi / 2))

@@ -3,8 +3,9 @@
 Modules: :mod:`.vehicle` (kinematic bicycle model and a simple response model),
 :mod:`.trajgen` (cubic curvature polynomials, Newton shooting), :mod:`.lut` (lookup table
 of pre-computed parameters that seeds the shooting), :mod:`.velocity` (velocity profiles
-and the choice of the fastest safe one), :mod:`.lattice` (the (x, y, theta, v) state lattice
-for parking lots and error recovery, searched with AD*).
+and the choice of the fastest safe one), :mod:`.onroad` (the on-road planner: trajectory
+sets along the lane centre-line, lane changes, a K-turn U-turn), :mod:`.lattice` (the
+(x, y, theta, v) state lattice for parking lots and error recovery, searched with AD*).
 """
 
 from .lattice import (
@@ -20,6 +21,21 @@ from .lattice import (
     recovery_goals,
 )
 from .lut import OutsideTable, TableSeed, TrajectoryTable, build_table, load_default_table
+from .onroad import (
+    BLOCKED,
+    OK,
+    SLOW,
+    Candidate,
+    CostWeights,
+    EgoState,
+    OnRoadParams,
+    OnRoadResult,
+    UTurnLeg,
+    UTurnResult,
+    plan_uturn,
+    road_costmap,
+)
+from .onroad import plan as plan_onroad
 from .trajgen import (
     CubicCurvature,
     Iterate,
@@ -69,4 +85,6 @@ __all__ = ["MODES", "CubicCurvature", "Iterate", "OutsideTable", "TableSeed", "T
            "speed_envelope", "standstill_profile", "time_optimal_speed",
            "trapezoid_peak_speed", "trapezoidal_profile", "FORWARD", "REVERSE", "STOPPED",
            "Lattice", "LatticeGraph", "ParkingPlan", "Primitive", "car_lattice",
-           "plan_parking", "recovery_goals"]
+           "plan_parking", "recovery_goals", "BLOCKED", "OK", "SLOW", "Candidate",
+           "CostWeights", "EgoState", "OnRoadParams", "OnRoadResult", "UTurnLeg", "UTurnResult",
+           "plan_onroad", "plan_uturn", "road_costmap"]

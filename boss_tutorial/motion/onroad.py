@@ -766,7 +766,7 @@ def plan(ego: EgoState, lane, costmap: CostMap | None = None, tracks=(), *,
     ------
     TypeError, ValueError
         For a NaN pose, an empty or malformed lane, a bad track or map, an ego
-        that is off the road by more than a lane width.
+        more than two lane widths from the centre-line.
 
     Examples
     --------

@@ -35,9 +35,61 @@ def astar_vs_dijkstra(path):
     main(["--out", str(path)])
 
 
+def final_event(path):
+    from boss_tutorial.viz.roads import draw_network
+    from boss_tutorial.world.rndf import load_course, load_mission
+
+    final = load_course("final_event")
+    mission = load_mission("final_event", final)
+    fig, ax = plt.subplots(figsize=(10, 6.2))
+    draw_network(final, ax, checkpoints=mission.checkpoints,
+                 title="DARPA Urban Challenge Final Event road network (RNDF), with a mission")
+    fig.tight_layout()
+    fig.savefig(path, dpi=80)
+    plt.close(fig)
+
+
+def dstar_lite_robot(path):
+    import numpy as np
+
+    from boss_tutorial.sim.unknown_terrain import run_unknown_terrain
+    from boss_tutorial.viz.dstar import draw_robot_step
+    from boss_tutorial.world import GridGraph
+
+    rng = np.random.default_rng(3)
+    size = 30
+    cost = np.where(rng.random((size, size)) < 0.3, np.inf, 1.0)
+    cost[:2, :2] = cost[-2:, -2:] = 1.0
+    world = GridGraph(cost)
+    goal = size * size - 1
+    run = run_unknown_terrain(world, 0, goal, planner="dstar_lite")
+    fig, axes = plt.subplots(1, 2, figsize=(11, 5))
+    draw_robot_step(axes[0], world, run, 9, goal=goal, legend=False)
+    draw_robot_step(axes[1], world, run, len(run.steps) - 1, goal=goal)
+    fig.tight_layout()
+    fig.savefig(path, dpi=80)
+    plt.close(fig)
+
+
+def lookup_table_fan(path):
+    from boss_tutorial.motion import load_default_table
+    from boss_tutorial.viz import trajectories as vt
+
+    table = load_default_table()
+    fig, ax = plt.subplots(figsize=(7, 4))
+    vt.draw_fan(ax, table.fan(kappa0=0.0, theta_rad=0.0),
+                title="precomputed trajectories of the lookup table (θ_f = 0, κ0 = 0)")
+    fig.tight_layout()
+    fig.savefig(path, dpi=80)
+    plt.close(fig)
+
+
 FIGURE_MAKERS = {
     "architecture.png": architecture,
     "astar_vs_dijkstra.png": astar_vs_dijkstra,
+    "final_event_network.png": final_event,
+    "dstar_lite_robot.png": dstar_lite_robot,
+    "lookup_table_fan.png": lookup_table_fan,
 }
 
 

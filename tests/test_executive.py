@@ -418,3 +418,20 @@ def test_motion_during_the_full_stop_counts_and_rolling_cancels_the_arrival():
     stop_at_line(d2)
     d2.run(ego_speed=0.5, stop_line_distance=0.3, intersection=view(), route_s=20.0)
     assert d2.ex.state == State.APPROACH and d2.ex.precedence.ego_arrival is None
+
+
+def test_reaching_a_recovery_goal_on_a_blocked_road_still_escalates_to_the_blockage_report():
+    """A recovery goal reached (e.g. backing up) is not progress: if the road is still
+    blocked the next failure must escalate, not start again at level 1, or the car would
+    cycle through the low levels for ever and never report the blockage."""
+    d = Driver()
+    d.run(ego_speed=5.0, route_s=100.0, edge="e1")
+    levels = []
+    for _ in range(12):
+        a = d.run(route_s=100.0, edge="e1", planner_status="BLOCKED")
+        if a.recovery is not None:
+            levels.append(a.recovery.level)
+        d.run(route_s=100.0, edge="e1", goal_reached=True)   # the recovery move succeeded
+    assert max(levels) >= 6, levels                           # reached the U-turn level
+    assert d.blockages and d.blockages[0][0] == "e1"
+    assert d.ex.recovery.level != 0                           # no progress: never reset

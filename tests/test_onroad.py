@@ -315,3 +315,12 @@ def test_bad_input_raises_clear_errors():
     with pytest.raises(ValueError, match="weight centre"):
         plan(ego, STRAIGHT, weights=__import__("boss_tutorial.motion.onroad", fromlist=["x"])
              .CostWeights(centre=-1.0))
+
+
+def test_blocked_too_close_to_stop_comfortably_is_a_result_not_an_exception():
+    # 10 m/s with the wall 4 m ahead of the bumper: no profile can stop in time, and the
+    # braking profile ends (still moving) before the 6 s horizon; plan() must still answer
+    cm = road_costmap([STRAIGHT, LEFT], 4.0, [Box(30.0, 2.0, 0.0, 4.0, 8.0)])
+    res = plan(EgoState(20.0, 0.0, 0.0, v=10.0), STRAIGHT, cm, adjacent=[LEFT])
+    assert res.status == BLOCKED and not res.feasible and res.chosen is not None
+    assert res.chosen.poses is not None and len(res.chosen.poses) == len(res.chosen.t_s)

@@ -537,9 +537,14 @@ class BehavioralExecutive:
         if obs.u_turn and self.recovery.context == "ROAD":
             self.recovery.reset()
             return self._go(S.U_TURN, obs, "re-routed by the mission planner: U-turn")
-        if self.recovery.progress(obs.route_s) or obs.goal_reached:
+        if self.recovery.progress(obs.route_s):
             self.recovery.reset()
             return self._go(self.resume_state, obs, "recovered: progress made")
+        if obs.goal_reached:
+            # Reaching a recovery goal (backing up, a shifted goal) is not yet success: drive
+            # on, but keep the level, so that if the road is still blocked the next failure
+            # escalates (towards the U-turn and the blockage report) instead of starting over.
+            return self._go(self.resume_state, obs, "recovery goal reached: drive on")
         if obs.planner_status == "BLOCKED" or stuck:
             self.recovery.failed(obs.time, obs.route_s, self.recovery.context, obs.edge)
             self.monitor.reset(obs.time, obs.route_s)

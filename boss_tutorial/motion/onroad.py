@@ -1080,7 +1080,11 @@ def _blocked_stop(candidates, ego, lane, gen, static, fp, limits, params) -> Can
     cand.reason = (f"blocked: stop at s = {max(s_stop, 0.0):.1f} m" +
                    (f" before the conflict at {s_conf:.1f} m" if math.isfinite(s_conf) else ""))
     t = np.arange(int(round(params.horizon_s / params.dt_s)) + 1) * params.dt_s
-    s_t, _ = cand.profile.at_time(t) if cand.profile.length_m > 0 else (np.zeros_like(t), 0)
+    # an infeasible stop can end still moving before the horizon: hold its end point then
+    T = cand.profile.total_time_s
+    t_eval = np.minimum(t, T) if math.isfinite(T) else t
+    s_t, _ = (cand.profile.at_time(t_eval) if cand.profile.length_m > 0
+              else (np.zeros_like(t), 0))
     s_t = np.minimum(np.asarray(s_t, dtype=float), tr.length_m)
     cand.t_s = t
     cand.poses = np.column_stack([np.interp(s_t, tr.s_m, tr.x_m), np.interp(s_t, tr.s_m, tr.y_m),

@@ -1,5 +1,14 @@
-"""Small closed-loop worlds that run the planners for demos and experiments.
+"""Small closed-loop worlds that run the library's planners together, for demos.
 
-:mod:`.unknown_terrain`: a robot crossing terrain it discovers with a short-range sensor,
-replanning with D* Lite, AD* or A* from scratch (Koenig & Likhachev's experiment).
+:mod:`.unknown_terrain`: a robot crossing unknown terrain, replanning with D* Lite, AD* or
+A* from scratch as its sensor reveals cells. :mod:`.stack`: the whole stack (mission,
+behavior, motion) driving a small course [edu]; :mod:`.course`: that course as an RNDF/MDF.
 """
+
+from .course import course_rndf, load_small_course
+from .stack import CycleRecord, Scenario, Stack, StackParams, StackRun, run_stack, small_scenario
+from .unknown_terrain import run_unknown_terrain, sense
+
+__all__ = ["course_rndf", "load_small_course", "CycleRecord", "Scenario", "Stack",
+           "StackParams", "StackRun", "run_stack", "small_scenario", "run_unknown_terrain",
+           "sense"]

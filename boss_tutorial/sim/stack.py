@@ -1,0 +1,981 @@
+"""The whole stack in a closed loop: world model, mission, behavior, motion, vehicle [edu].
+
+Spec section 9 (the integration loop, [edu]); lecture slides "Boss and his architecture".
+Every cycle of ``dt`` seconds (0.5 s here, so that a run takes seconds)::
+
+    world    <- scripted cars move; tracks and their predictions; static obstacles within
+                sensor range enter the cost map; a lane they block is a road blockage
+    mission  <- checkpoint reached or blockage reported -> the value function is
+                recomputed (MissionPlanner caches it per cost version); route from the
+                next waypoint
+    behavior <- BehavioralExecutive.tick(observation) -> Action (goal, speed cap, planner)
+    motion   <- on-road planner along the goal lane's centre-line (spec 4), or the
+                lattice planner / K-turn for lattice goals (spec 5)
+    vehicle  <- the ego follows the chosen trajectory exactly for dt (kinematic) [edu]
+
+Nothing here re-implements a layer: :class:`~boss_tutorial.mission.MissionPlanner`,
+:class:`~boss_tutorial.behavior.BehavioralExecutive`, :func:`~boss_tutorial.motion.onroad.plan`,
+:func:`~boss_tutorial.motion.lattice.plan_parking` and
+:func:`~boss_tutorial.motion.onroad.plan_uturn` are called as they are. What this module
+adds is the glue Boss's other processes provided: localisation on the road network (which
+lane, which waypoint), the observation the executive reads, the translation of the
+executive's goal into a planner call, and the log.
+
+Never stuck silently. A layer that raises or cannot plan is written to the cycle's
+``failures`` as ``(layer, reason)``; the cycle goes on with a safe stand-in (keep the
+last route; stand still), the motion planner's ``BLOCKED`` reaches the executive, whose
+error recovery escalates and never gives up (:mod:`boss_tutorial.behavior.recovery`).
+
+[edu] simplifications, all of them deliberate: perception is perfect within
+``sensor_range_m`` (tracks are the scripted cars' true poses); the ego follows the planned
+trajectory exactly; the world model reports a lane blockage as soon as it sees an
+obstacle that leaves less than a car width in the lane (the slides list "road blockages -
+clearly impassable zones" among perception's outputs; error recovery's blockage report at
+its U-turn level, spec 7.6, is wired too); the lattice planner plans once per recovery goal
+and its path is then followed (Boss kept AD* running and replanning).
+
+Examples
+--------
+>>> run = run_stack(small_scenario(), t_max=3.0)
+>>> [r.state for r in run.log][:2], run.log[0].events[0]
+(['ROAD.LANE_KEEP', 'ROAD.LANE_KEEP'], 'start on lane 1.1, route through 3 checkpoint(s)')
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from ..behavior.executive import Action, BehavioralExecutive, Goal, IntersectionView
+from ..behavior.executive import LeadVehicle, Observation, State
+from ..behavior.four_way import FourWayStop, ScriptedCar
+from ..behavior.lane_change import TrackInLane
+from ..behavior.precedence import IntersectionTrack
+from ..mission.planner import MissionPlanner
+from ..motion import onroad
+from ..motion.lattice import car_lattice, plan_parking, recovery_goals
+from ..motion.onroad import CostWeights, EgoState, OnRoadParams, polygons_overlap, road_costmap
+from ..motion.vehicle import VehicleParams
+from ..motion.velocity import SpeedLimits
+from ..world.costmap import CostMap
+from ..world.inflation import Box, box_polygon, rasterize
+from ..world.tracks import Lane, Track, predict
+from .course import load_small_course
+
+APPROACH_OF = {(0, 1): "S", (0, -1): "N", (1, 0): "W", (-1, 0): "E"}
+
+
+def _wrap(a):
+    return (a + math.pi) % (2 * math.pi) - math.pi
+
+
+# --------------------------------------------------------------------------- scenario
+@dataclass
+class Scenario:
+    """A course, a mission, the static obstacles, the scripted cars and Boss's start.
+
+    Attributes
+    ----------
+    network, mission
+        The parsed RNDF and MDF.
+    obstacles : list of Box
+        Static obstacles (world metres).
+    cars : list of ScriptedCar
+        Cars at the four-way stop (their script: arrival, departure).
+    geo : FourWayStop
+        The intersection geometry, about ``center``.
+    center : (float, float)
+        Intersection centre (m).
+    start_lane : str
+        RNDF lane Boss starts on, at station ``start_station`` (m), standing.
+    lane_width_m : float
+    name : str
+    """
+
+    network: object
+    mission: object
+    obstacles: list
+    cars: list
+    geo: FourWayStop
+    center: tuple
+    start_lane: str = "1.1"
+    start_station: float = 2.0
+    lane_width_m: float = 3.9624
+    name: str = "small course"
+
+
+def small_scenario(obstacle: str = "lane", car_arrive: float = 10.0, car_depart: float = 19.0,
+                   obstacle_y: float = 100.0, checkpoints=None) -> Scenario:
+    """The scripted run of notebook 12 [edu].
+
+    Parameters
+    ----------
+    obstacle : {"lane", "road", "none"}
+        ``"lane"``: a 2.8 m wide obstacle on lane 2.1 (lane 2.2 stays free: Boss changes
+        lanes); ``"road"``: a barrier across both lanes of the North Road (nothing gets
+        through: error recovery runs); ``"none"``.
+    car_arrive, car_depart : float
+        When the scripted car from the West enters its stop-line polygon and when it
+        leaves the stop line (s). ``car_depart = inf``: it never goes.
+    obstacle_y : float
+        Northing of the obstacle's centre from the intersection centre (m).
+    checkpoints : list of int, optional
+        Replace the MDF's checkpoint list.
+
+    Returns
+    -------
+    Scenario
+
+    Raises
+    ------
+    ValueError
+        For an unknown ``obstacle`` kind.
+    """
+    if obstacle not in ("lane", "road", "none"):
+        raise ValueError(f"obstacle must be 'lane', 'road' or 'none', got {obstacle!r}")
+    net, mission = load_small_course()
+    if checkpoints is not None:
+        mission = replace(mission, checkpoints=list(checkpoints), checkpoint_lines=[])
+    W = net.lanes["1.1"].width_m
+    # the West and East stop waypoints lie at (-W, -W/2) and (W, W/2) about the centre
+    a = np.array(net.xy(net.lanes["3.1"].waypoints[-1].id))
+    b = np.array(net.xy(net.lanes["4.1"].waypoints[-1].id))
+    cx, cy = (a + b) / 2
+    obstacles = []
+    if obstacle == "lane":
+        obstacles.append(Box(cx + W / 2, cy + obstacle_y, math.pi / 2, 4.0, 2.8))
+    elif obstacle == "road":
+        obstacles.append(Box(cx, cy + obstacle_y, math.pi / 2, 1.5, 2 * W + 1.0))
+    cars = [ScriptedCar("W", arrive=car_arrive, depart=car_depart, track_id=7)]
+    return Scenario(net, mission, obstacles, cars, FourWayStop(lane_width=W), (cx, cy),
+                    lane_width_m=W, name=f"small course, obstacle: {obstacle}")
+
+
+# --------------------------------------------------------------------------- the log
+@dataclass
+class CycleRecord:
+    """What happened in one cycle (inputs, outputs and verdict of every layer).
+
+    Attributes
+    ----------
+    k, time : int, float
+    ego : (x, y, theta, kappa, v)
+        Rear-axle pose at the start of the cycle (m, rad, 1/m, m/s).
+    lane, station : str, float
+        RNDF lane Boss is on and its station along it (m).
+    route_s : float
+        Signed odometer along the route (m): what the executive measures progress with.
+    node : str
+        The next waypoint (the mission planner routes from it).
+    route : list of str
+        The mission planner's route (nodes) this cycle.
+    observation : Observation
+    action : Action
+    state : str
+        The executive's state after the tick (``State.value``).
+    motion : str
+        ``"on_road"``, ``"lattice"``, ``"uturn"`` or ``"hold"``.
+    status : str
+        ``"OK"``, ``"SLOW"``, ``"BLOCKED"`` or ``"HOLD"``.
+    motion_reason : str
+    trajectory : ndarray (n, 3)
+        The path the motion layer chose, rear-axle poses (what the ego follows).
+    result : OnRoadResult or None
+        The on-road planner's full answer (candidates), when it ran.
+    tracks : list of Track
+    predictions : list of Prediction
+    visible_obstacles : list of int
+        Indices of the obstacles in the cost map this cycle.
+    events : list of str
+    failures : list of (layer, reason)
+    """
+
+    k: int
+    time: float
+    ego: tuple
+    lane: str
+    station: float
+    route_s: float
+    node: str
+    route: list
+    observation: Observation
+    action: Action
+    state: str
+    motion: str
+    status: str
+    motion_reason: str
+    trajectory: np.ndarray
+    result: object
+    tracks: list
+    predictions: list
+    visible_obstacles: list
+    events: list = field(default_factory=list)
+    failures: list = field(default_factory=list)
+
+    def summary(self) -> tuple:
+        """A hashable digest for comparing runs (rounded to micrometres)."""
+        return (self.k, round(self.time, 6), tuple(round(float(v), 6) for v in self.ego),
+                self.lane, self.node, tuple(self.route), self.state, self.action.goal.kind,
+                self.action.goal.lane, round(self.action.speed_cap, 6), self.motion,
+                self.status, round(float(np.sum(self.trajectory)), 6),
+                tuple(self.events), tuple(self.failures))
+
+
+@dataclass
+class StackRun:
+    """A finished run: the scenario, the log and what the layers were left with."""
+
+    scenario: Scenario
+    log: list
+    planner: MissionPlanner
+    executive: BehavioralExecutive
+    finished: bool
+    reason: str
+    dt: float
+
+    @property
+    def events(self) -> list:
+        """``(time, event)`` for every event, in order."""
+        return [(r.time, e) for r in self.log for e in r.events]
+
+    def events_table(self) -> str:
+        """The events as a fixed-width table (one line each)."""
+        return "\n".join(f"{t:6.1f} s  {e}" for t, e in self.events)
+
+    def transitions(self) -> list:
+        """The executive's transitions ``(time, from, to, reason)``."""
+        return [(t, str(a), str(b), why) for t, a, b, why in self.executive.log]
+
+
+# --------------------------------------------------------------------------- the stack
+@dataclass(frozen=True)
+class StackParams:
+    """Parameters of the loop [edu].
+
+    Attributes
+    ----------
+    dt : float
+        Cycle time (s).
+    sensor_range_m : float
+        Static obstacles closer than this to Boss's front are in the world model.
+    pref_lookahead_m : float
+        A lane change on the route within this distance makes its lane the preferred one.
+    window_m, window_behind_m : float
+        Side of the local cost-map window the planners get (m) and how much of it lies
+        behind Boss (the planners look ahead: look-ahead plus braking distance).
+    resolution_m : float
+        Cost-map cell (m).
+    onroad : OnRoadParams or None
+        On-road planner parameters (default: 0.5 m offset step, lane width of the course).
+    lattice_expansions : int
+        AD* expansion budget of one lattice plan.
+    weights : CostWeights
+        On-road cost weights; the obstacle weight is 1 instead of spec 4's 5, or the
+        curb's inflation (a 4 m lane is inside the footprint's r_circ band) would pull
+        Boss off the lane centre [edu].
+    shoulder_m : float
+        Drivable shoulder beside the outer lanes before the curb (m).
+    switch_within_m : float
+        Boss counts as being in another lane once within this distance of its centre.
+    settle_m : float
+        A new lane change is asked for only once Boss is this close to its lane's centre
+        (and heading along it): one manoeuvre at a time.
+    """
+
+    dt: float = 0.5
+    sensor_range_m: float = 60.0
+    pref_lookahead_m: float = 60.0
+    window_m: float = 80.0
+    window_behind_m: float = 15.0
+    resolution_m: float = 0.5
+    onroad: OnRoadParams | None = None
+    lattice_expansions: int = 6000
+    weights: CostWeights = CostWeights(obstacle=1.0)
+    shoulder_m: float = 1.0
+    switch_within_m: float = 1.0
+    settle_m: float = 0.6
+
+
+class Stack:
+    """The integration loop on one scenario. Call :meth:`step` or use :func:`run_stack`."""
+
+    def __init__(self, scenario: Scenario, params: StackParams | None = None):
+        self.sc = scenario
+        self.p = params or StackParams()
+        if not (self.p.dt > 0 and math.isfinite(self.p.dt)):
+            raise ValueError(f"dt must be a positive number of seconds, got {self.p.dt!r}")
+        net = scenario.network
+        self.net = net
+        self.W = scenario.lane_width_m
+        self.vehicle = VehicleParams()
+        self.onroad_params = self.p.onroad or OnRoadParams(lane_width_m=self.W,
+                                                           offset_step_m=1.0, sharp=False)
+        self.lanes = {lid: Lane([w.xy for w in ln.waypoints], lane_id=lid)
+                      for lid, ln in net.lanes.items()}
+        self.planner = MissionPlanner(net, scenario.mission)
+        self.executive = BehavioralExecutive(report_blockage=self._executive_blockage)
+        # static world: the road (curbs lethal) and, per obstacle, its cells
+        connectors = [Lane([net.xy(e.src), net.xy(e.dst)]) for e in net.exits]
+        # [edu] a 1 m shoulder on each side of the road before the curb (lethal)
+        self.road = road_costmap(list(self.lanes.values()) + connectors,
+                                 self.W + 2 * self.p.shoulder_m,
+                                 resolution_m=self.p.resolution_m, pad_m=4.0)
+        shape = self.road.cost.shape
+        self.obstacle_cells = [rasterize(ob, shape, self.road.resolution, self.road.origin)
+                               for ob in scenario.obstacles]
+        self.obstacle_polys = [ob.polygon().vertices for ob in scenario.obstacles]
+        self._lattice = None
+        # Boss
+        lane = self.lanes[scenario.start_lane]
+        x, y, th = (float(v) for v in lane.pose_at(scenario.start_station))
+        self.ego = EgoState(x, y, th, 0.0, 0.0)
+        self.lane_id = scenario.start_lane
+        self.route_s = 0.0
+        self.time = 0.0
+        self.k = 0
+        self.log: list = []
+        self.route: list = []
+        self.status = "OK"
+        self.prev_offset = None
+        self.prev_lane_goal = None
+        self.reported: set = set()
+        self.pending_events: list = []
+        self.passed_stop: set = set()
+        self.committed = None          # (key, poses (n, 4), index) of a lattice manoeuvre
+        self.done = False
+        self.reason = ""
+        self._settled = True
+        self.blocked_spans: dict = {}     # lane -> [(s0, s1)] seen blocked by the world model
+
+    # ------------------------------------------------------------------ road geometry
+    def _segment_lanes(self, lane_id: str) -> list:
+        seg = self.net.lanes[lane_id].segment
+        return [ln.id for ln in self.net.segments[seg].lanes]
+
+    def _direction(self, lane_id: str) -> np.ndarray:
+        p = self.lanes[lane_id].points
+        d = p[-1] - p[0]
+        return d / np.linalg.norm(d)
+
+    def _same_direction(self, a: str, b: str) -> bool:
+        return float(self._direction(a) @ self._direction(b)) > 0
+
+    def _next_lane(self, lane_id: str):
+        """The lane the route continues on after ``lane_id``'s last waypoint (or None)."""
+        last = self.net.lanes[lane_id].waypoints[-1].id
+        if last in self.route:
+            i = self.route.index(last)
+            if i + 1 < len(self.route):
+                nxt = self.route[i + 1]
+                if self.planner.graph.edges[last, nxt]["kind"] == "exit":
+                    return self.net.graph.nodes[nxt]["lane"]
+        elif self.route and self.planner.graph.has_edge(last, self.route[0]) and \
+                self.planner.graph.edges[last, self.route[0]]["kind"] == "exit":
+            return self.net.graph.nodes[self.route[0]]["lane"]   # Boss is in the exit
+        return None
+
+    def _chain(self, lane_id: str, max_lanes: int = 3):
+        """The centre-line of ``lane_id`` continued through the route's exits (a Lane) and
+        the station where ``lane_id`` itself ends on it."""
+        pts = list(self.lanes[lane_id].points)
+        cur, n = lane_id, 1
+        while n < max_lanes:
+            nxt = self._next_lane(cur)
+            if nxt is None:
+                break
+            pts += list(self.lanes[nxt].points)
+            cur, n = nxt, n + 1
+        return Lane(np.array(pts), lane_id=lane_id), self.lanes[lane_id].length
+
+    @staticmethod
+    def _truncate(lane: Lane, s_end: float) -> Lane:
+        s_end = max(min(s_end, lane.length), 0.5)
+        keep = [p for p, s in zip(lane.points, lane.s) if s < s_end - 0.05]
+        x, y = lane.position_at(s_end)
+        return Lane(np.array(keep + [(float(x), float(y))]), lane_id=lane.lane_id)
+
+    def _stop_point(self, lane_id: str):
+        """Rear-axle station on ``lane_id`` where Boss stands at its stop line (front
+        bumper 0.5 m before it), or None when the lane has no stop at its end."""
+        last = self.net.lanes[lane_id].waypoints[-1].id
+        if last not in self.net.stops:
+            return None
+        vp = self.vehicle
+        return self.lanes[lane_id].length - (vp.length_m - vp.rear_overhang_m) - 0.5
+
+    def _dead_end(self, chain: Lane) -> bool:
+        """True when the last lane of a chain has no exit (the road ends there)."""
+        end = chain.points[-1]
+        for lid, lane in self.lanes.items():
+            if np.hypot(*(lane.points[-1] - end)) < 1e-6:
+                last = self.net.lanes[lid].waypoints[-1].id
+                return not any(self.planner.graph.edges[last, v]["kind"] == "exit"
+                               for v in self.planner.graph.successors(last))
+        return False
+
+    def _lane_index(self, lane_id: str) -> int:
+        return self.net.lanes[lane_id].number - 1
+
+    def _lane_of_index(self, index) -> str | None:
+        seg = self.net.lanes[self.lane_id].segment
+        lid = f"{seg}.{index + 1}" if index is not None and index >= 0 else None
+        return lid if lid in self.lanes else None
+
+    # ------------------------------------------------------------------ world
+    def _cars(self, t: float) -> list:
+        """Tracks of the scripted cars at ``t`` (the world model's moving obstacles)."""
+        geo, (cx, cy) = self.sc.geo, self.sc.center
+        tracks = []
+        for car in self.sc.cars:
+            u, v = car.station(t, geo)
+            x, y, th = geo.pose(car.approach, u)
+            x0, y0, _ = geo.pose(car.approach, -200.0)
+            x1, y1, _ = geo.pose(car.approach, 200.0)
+            path = Lane([(x0 + cx, y0 + cy), (x1 + cx, y1 + cy)])
+            tracks.append(Track(car.track_id, (x + cx, y + cy, th), speed=v,
+                                length=geo.car_length, width=geo.car_width,
+                                is_moving=v > 0, lane=path, observed_moving=True))
+        return tracks
+
+    def _front(self) -> np.ndarray:
+        vp = self.vehicle
+        d = vp.length_m - vp.rear_overhang_m
+        return np.array([self.ego.x + d * math.cos(self.ego.theta),
+                         self.ego.y + d * math.sin(self.ego.theta)])
+
+    def _visible(self) -> list:
+        f = self._front()
+        return [i for i, poly in enumerate(self.obstacle_polys)
+                if np.min(np.hypot(*(poly - f).T)) <= self.p.sensor_range_m]
+
+    def ego_footprint(self, pose=None) -> np.ndarray:
+        """Boss's footprint polygon at a rear-axle pose (default: now)."""
+        vp = self.vehicle
+        x, y, th = self.ego.pose if pose is None else pose
+        s = vp.length_m / 2 - vp.rear_overhang_m
+        return box_polygon(x + s * math.cos(th), y + s * math.sin(th), th, vp.length_m,
+                           vp.width_m)
+
+    def _costmap_window(self, visible) -> CostMap:
+        """The local cost map the planners get: road and visible obstacles."""
+        cm = self.road
+        r = cm.resolution
+        half = self.p.window_m / 2
+        ahead = half - self.p.window_behind_m      # most of the window lies ahead
+        cx = self.ego.x + ahead * math.cos(self.ego.theta)
+        cy = self.ego.y + ahead * math.sin(self.ego.theta)
+        ix0 = int(np.clip(math.floor((cx - half - cm.origin[0]) / r), 0, cm.width - 1))
+        iy0 = int(np.clip(math.floor((cy - half - cm.origin[1]) / r), 0, cm.height - 1))
+        n = int(round(2 * half / r))
+        ix1, iy1 = min(ix0 + n, cm.width), min(iy0 + n, cm.height)
+        cost = cm.cost[iy0:iy1, ix0:ix1].copy()
+        for i in visible:
+            cost[self.obstacle_cells[i][iy0:iy1, ix0:ix1]] = np.inf
+        return CostMap(cost, r, (cm.origin[0] + ix0 * r, cm.origin[1] + iy0 * r))
+
+    def _detect_blockages(self, visible, events) -> None:
+        """A visible obstacle that leaves less than a car width (+ margins) free in a lane
+        blocks it: report the lane edges within 5 m of it to the mission planner."""
+        need = self.vehicle.width_m + 2 * self.onroad_params.static_margin_m
+        for i in visible:
+            poly = self.obstacle_polys[i]
+            for lid, lane in self.lanes.items():
+                sd = np.array([self._station(lane, x, y) for x, y in poly])
+                s0, s1 = sd[:, 0].min(), sd[:, 0].max()
+                if s1 < 0 or s0 > lane.length:
+                    continue
+                d0, d1 = sd[:, 1].min(), sd[:, 1].max()
+                h = self.W / 2
+                if d1 < -h or d0 > h:
+                    continue                       # not in this lane
+                free = max(h - max(d1, -h), min(d0, h) + h)
+                if free >= need:
+                    continue
+                wps = self.net.lanes[lid].waypoints
+                edges = [(a.id, b.id) for a, b, sa, sb in
+                         zip(wps, wps[1:], lane.s, lane.s[1:])
+                         if sb >= s0 - 5.0 and sa <= s1 + 5.0]
+                spans = self.blocked_spans.setdefault(lid, [])
+                if (s0, s1) not in spans:
+                    spans.append((float(s0), float(s1)))
+                new = [e for e in edges if e not in self.reported]
+                for u, v in new:
+                    self.planner.report_blockage(u, v, self.time)
+                    self.reported.add((u, v))
+                if new:
+                    events.append(f"world model: obstacle {i} blocks lane {lid} "
+                                  f"(free {max(free, 0.0):.1f} m < {need:.1f} m); blockage "
+                                  f"reported on {', '.join(f'{u}->{v}' for u, v in new)}")
+
+    def _executive_blockage(self, edge, time) -> None:
+        """Error recovery's report (spec 7.6) -> the mission planner."""
+        if edge is None or not self.planner.graph.has_edge(*edge):
+            self.pending_events.append(f"behavior: blockage report without a road edge "
+                                       f"({edge!r}) ignored")
+            return
+        self.planner.report_blockage(edge[0], edge[1], time)
+        self.reported.add(tuple(edge))
+        self.pending_events.append(f"behavior: error recovery reported a blockage on "
+                                   f"{edge[0]}->{edge[1]}")
+
+    # ------------------------------------------------------------------ localisation
+    @staticmethod
+    def _station(lane: Lane, x: float, y: float) -> tuple:
+        """``lane.project`` continued straight beyond both ends (negative before the
+        start, beyond ``length`` after the end)."""
+        s, d = lane.project(x, y)
+        for end, sgn in ((0, -1), (-1, 1)):
+            a = lane.points[end]
+            t = lane.points[end] - lane.points[end - sgn] if sgn > 0 else \
+                lane.points[1] - lane.points[0]
+            t = t / np.linalg.norm(t)
+            along = float((np.array([x, y]) - a) @ t)
+            if (sgn > 0 and s >= lane.length - 1e-9 and along > 0) or \
+                    (sgn < 0 and s <= 1e-9 and along < 0):
+                return (lane.length + along if sgn > 0 else along), d
+        return s, d
+
+    def _localise(self, events) -> tuple:
+        """Update the lane Boss is on; return (station, lateral offset) on it."""
+        s, d = self._station(self.lanes[self.lane_id], self.ego.x, self.ego.y)
+        if s > self.lanes[self.lane_id].length + 0.05:        # past the lane's end
+            nxt = self._next_lane(self.lane_id)
+            if nxt is not None:
+                s2, d2 = self._station(self.lanes[nxt], self.ego.x, self.ego.y)
+                if s2 >= -self.W:          # the entry lane is no farther than the box
+                    events.append(f"entered lane {nxt} from {self.lane_id}")
+                    self.lane_id = nxt
+                    s, d = s2, d2
+        # beside another same-direction lane of the segment (hysteresis 0.3 m)
+        best, best_d = self.lane_id, min(abs(d), self.p.switch_within_m)
+        for lid in self._segment_lanes(self.lane_id):
+            if lid == self.lane_id or not self._same_direction(lid, self.lane_id):
+                continue
+            s2, d2 = self.lanes[lid].project(self.ego.x, self.ego.y)
+            if abs(d2) < best_d and -1.0 <= s2 <= self.lanes[lid].length + 1.0:
+                best, best_d = lid, abs(d2)
+        if best != self.lane_id:
+            events.append(f"now in lane {best} (was {self.lane_id})")
+            self.lane_id = best
+            s, d = self._station(self.lanes[best], self.ego.x, self.ego.y)
+        return s, d
+
+    def _next_node(self, s: float) -> str:
+        lane = self.lanes[self.lane_id]
+        wps = self.net.lanes[self.lane_id].waypoints
+        for w, sw in zip(wps, lane.s):
+            if sw > s + 0.5:
+                return w.id
+        nxt = self._next_lane(self.lane_id)
+        return self.net.lanes[nxt].waypoints[0].id if nxt else wps[-1].id
+
+    def _edge(self, node: str):
+        lane = self.net.graph.nodes[node]["lane"]
+        wps = [w.id for w in self.net.lanes[lane].waypoints]
+        i = wps.index(node)
+        if i > 0:
+            return (wps[i - 1], node)
+        preds = [u for u in self.planner.graph.predecessors(node)
+                 if self.planner.graph.edges[u, node]["kind"] == "exit"]
+        return (preds[0], node) if preds else None
+
+    # ------------------------------------------------------------------ mission
+    def _mission(self, s: float, events, failures) -> str:
+        cp_done = False
+        if not self.planner.done:
+            cp = self.planner.checkpoint_node(self.planner.k)
+            lane = self.net.graph.nodes[cp]["lane"]
+            if lane == self.lane_id:
+                i = [w.id for w in self.net.lanes[lane].waypoints].index(cp)
+                front = s + self.vehicle.length_m - self.vehicle.rear_overhang_m
+                if front >= self.lanes[lane].s[i]:
+                    cid = self.planner.checkpoints[self.planner.k]
+                    self.planner.arrive(cp)
+                    cp_done = True
+                    events.append(f"checkpoint {cid} reached ({cp}): value function "
+                                  f"recomputed")
+        if self.planner.done:
+            if cp_done:
+                events.append("mission complete")
+            return self._next_node(s)
+        node = self._next_node(s)
+        try:
+            r = self.planner.route(node, self.time)
+        except Exception as err:       # a bug in a layer must not stop the car silently
+            failures.append(("mission", f"{type(err).__name__}: {err}"))
+            return node
+        if r.success:
+            self.route = list(r.path)
+        else:
+            failures.append(("mission", r.reason + "; keeping the last route"))
+        return node
+
+    def _preferred_lane(self, node: str):
+        if node not in self.route:
+            return None, False
+        i = self.route.index(node)
+        dist = 0.0
+        G = self.planner.graph
+        for a, b in zip(self.route[i:], self.route[i + 1:]):
+            kind = G.edges[a, b]["kind"]
+            if kind == "lane_change":
+                return self._lane_index(self.net.graph.nodes[b]["lane"]), False
+            if kind == "uturn" and a == node:
+                return None, True
+            dist += G.edges[a, b]["length"]
+            if dist > self.p.pref_lookahead_m:
+                break
+        return None, False
+
+    # ------------------------------------------------------------------ observation
+    def _observation(self, s, node, tracks, events) -> Observation:
+        ex = self.executive
+        chain, _ = self._chain(self.lane_id)
+        vp = self.vehicle
+        front_off = vp.length_m - vp.rear_overhang_m
+        # lead vehicle: a track ahead in Boss's lane, driving the same way
+        lead = None
+        for tr in tracks:
+            ts, td = chain.project(tr.pose[0], tr.pose[1])
+            same = abs(_wrap(tr.pose[2] - float(chain.heading_at(ts)))) < math.pi / 4
+            if same and abs(td) < self.W / 2 and ts > s:
+                gap = ts - tr.length / 2 - (s + front_off)
+                if lead is None or gap < lead.gap:
+                    lead = LeadVehicle(gap=gap, speed=tr.speed, queued=False)
+        # stop line and intersection
+        stop_d, view = None, None
+        sp = self._stop_point(self.lane_id)
+        intersection_state = ex.state.context == "INTERSECTION"
+        if sp is not None and self.lane_id not in self.passed_stop and s <= sp + 1.0:
+            stop_d = sp - s
+        if stop_d is not None or intersection_state:
+            view = self._intersection_view(tracks)
+        pref, u_turn = self._preferred_lane(node)
+        if ex.state != State.LANE_CHANGE and not self._settled:
+            pref = None                        # one manoeuvre at a time
+        pref_id = self._lane_of_index(pref)
+        if pref_id is not None and pref_id != self.lane_id:
+            # [edu] the world model knows where the target lane is blocked: do not ask
+            # for a change that would end in the blockage (spec 7.4, "blocked point")
+            s_t, _ = self.lanes[pref_id].project(self.ego.x, self.ego.y)
+            reach = s_t + max(self.ego.v * self.executive.lane_change_params.T_lc, 20.0) + 10
+            if any(b1 >= s_t - 5.0 and b0 <= reach
+                   for b0, b1 in self.blocked_spans.get(pref_id, [])):
+                pref = None
+        adjacent = ()
+        pref_id = self._lane_of_index(pref)
+        if pref_id is not None and pref_id != self.lane_id:
+            tl = self.lanes[pref_id]
+            s_me, _ = tl.project(self.ego.x, self.ego.y)
+            adjacent = tuple(TrackInLane(self.route_s + tl.project(*tr.pose[:2])[0] - s_me,
+                                         tr.speed, tr.length, tr.id)
+                             for tr in tracks if abs(tl.project(*tr.pose[:2])[1]) < self.W / 2)
+        deadline = max(self.lanes[self.lane_id].length - s, 0.0)
+        goal_reached = False
+        if ex.state == State.PROCEED:
+            prev = [lid for lid in self.passed_stop]
+            goal_reached = (self.lane_id not in prev and s >= vp.rear_overhang_m)
+        elif self.committed is not None and self.committed[2] >= len(self.committed[1]) - 1:
+            goal_reached = self.committed[3]
+        seg = self.net.lanes[self.lane_id].segment
+        limit = self.sc.mission.speed_limits.get(seg)
+        return Observation(time=self.time, ego_speed=self.ego.v, route_s=self.route_s,
+                           edge=self._edge(node), lane=self._lane_index(self.lane_id),
+                           speed_limit=limit.max_mps if limit else 10.0, lead=lead,
+                           stop_line_distance=stop_d, intersection=view,
+                           preferred_lane=pref, adjacent_tracks=adjacent,
+                           merge_deadline=deadline, u_turn=u_turn,
+                           planner_status="BLOCKED" if self.status == "BLOCKED" else
+                           ("SLOW" if self.status == "SLOW" else "OK"),
+                           goal_reached=goal_reached)
+
+    def _intersection_view(self, tracks) -> IntersectionView:
+        geo, (cx, cy) = self.sc.geo, self.sc.center
+        lines = {}
+        for lid in sorted(self.net.lanes):
+            if self.net.lanes[lid].waypoints[-1].id in self.net.stops:
+                d = np.round(self._direction(lid)).astype(int)
+                lines[lid] = APPROACH_OF[(int(d[0]), int(d[1]))]
+        shift = np.array([cx, cy])
+        polys = {a: np.array(geo.polygon(a)) + shift for a in lines.values()}
+        box = np.array(geo.intersection()) + shift
+        seen = []
+        for tr in tracks:
+            fp = tr.footprint()
+            line = next((a for a, poly in polys.items() if polygons_overlap(fp, poly)), None)
+            inside = polygons_overlap(fp, box)
+            if line is not None or inside:
+                seen.append(IntersectionTrack(tr.id, line, inside, tr.speed))
+        return IntersectionView(tuple(sorted(lines.values())), lines.get(self.lane_id, "S"),
+                                tuple(seen), crossing_distance=2 * self.W + 5.1)
+
+    # ------------------------------------------------------------------ motion
+    def _limits(self, cap: float) -> SpeedLimits:
+        return SpeedLimits(v_max_mps=max(cap, 0.1))
+
+    def _motion(self, action: Action, s: float, tracks, costmap, failures):
+        """Turn the action into a trajectory: (kind, status, reason, poses (n, 4), speeds,
+        result)."""
+        goal = action.goal
+        ego = self.ego
+        if action.speed_cap <= 1e-9 and ego.v < 0.1:
+            return "hold", "HOLD", "speed cap 0: stand still", None, None
+        sp = self._stop_point(self.lane_id)
+        if (goal.kind == "stop_line" and sp is not None and sp - s <= 0.5 and ego.v < 0.5):
+            return "hold", "HOLD", f"at the stop point ({sp - s:+.2f} m)", None, None
+        if action.planner == "lattice":
+            return self._lattice_motion(action, s, costmap, failures)
+        if goal.kind == "u_turn":
+            return self._lattice_motion(action, s, costmap, failures)
+        self.committed = None
+        lane_id = self.lane_id
+        params = self.onroad_params
+        if goal.kind in ("lane", "recovery") and goal.lane is not None:
+            target = self._lane_of_index(goal.lane)
+            if target is None or not self._same_direction(target, self.lane_id):
+                return ("on_road", "BLOCKED", f"no same-direction lane with index {goal.lane} "
+                        f"in segment {self.net.lanes[self.lane_id].segment}", None, None)
+            lane_id = target
+        if goal.kind == "recovery":
+            half = self.W / 2 + 1.5
+            params = replace(params, offsets_m=tuple(np.arange(-half, half + 1e-9, 0.5)))
+        lane, end_s = self._chain(lane_id)
+        s_on, _ = lane.project(ego.x, ego.y)
+        vp = self.vehicle
+        stop_at = None
+        if goal.kind == "stop_line" and sp is not None:
+            stop_at = sp
+        elif self._dead_end(lane):
+            # [edu] the road ends: stop with the front bumper 0.5 m before its end
+            stop_at = lane.length - (vp.length_m - vp.rear_overhang_m) - 0.5
+        if stop_at is not None and stop_at - s_on < params.L_max_m:
+            lane = self._truncate(lane, stop_at)
+            # goals at the stop point itself, so that every profile stops there
+            reach = float(np.clip(stop_at - s_on + 0.1, params.L_min_m, params.L_max_m))
+            params = replace(params, L_min_m=reach)
+        adjacent = ()
+        if lane_id != self.lane_id:
+            adjacent = (self._chain(self.lane_id)[0],)
+        prev = self.prev_offset if self.prev_lane_goal == lane_id else None
+        try:
+            res = onroad.plan(ego, lane, costmap, tracks, adjacent=adjacent,
+                              limits=self._limits(action.speed_cap), params=params,
+                              weights=self.p.weights,
+                              previous_offset_m=prev, vehicle=self.vehicle)
+        except Exception as err:
+            failures.append(("motion", f"on-road planner: {type(err).__name__}: {err}"))
+            return "on_road", "BLOCKED", f"on-road planner failed: {err}", None, None
+        self.prev_offset, self.prev_lane_goal = res.chosen.d_goal_m, lane_id
+        return "on_road", res.status, res.reason, None, res
+
+    def _lattice_goal(self, action: Action, s: float):
+        """A goal pose for a lattice action, and whether reaching it counts as progress."""
+        ego = self.ego
+        rec = action.recovery
+        if action.goal.kind == "u_turn" or (rec is not None and rec.spec.name == "U-turn"):
+            opp = [lid for lid in self._segment_lanes(self.lane_id)
+                   if not self._same_direction(lid, self.lane_id)]
+            if not opp:
+                return None, False, "no opposite-direction lane to turn into"
+            return ("uturn", opp[0]), True, ""
+        if rec is not None and rec.spec.offset is not None and rec.spec.offset < 0:
+            c, sn = math.cos(ego.theta), math.sin(ego.theta)
+            d = -rec.spec.offset
+            return (ego.x - d * c, ego.y - d * sn, ego.theta), False, ""
+        level = 1 if rec is None else min(rec.level - 5, 3) if rec.level > 5 else 1
+        goals = recovery_goals(ego.pose, max(level, 1), ahead_m=15.0)
+        return goals, True, ""
+
+    def _lattice_motion(self, action: Action, s: float, costmap, failures):
+        key = (action.state, action.goal.description,
+               action.recovery.attempt if action.recovery else 0)
+        if self.committed is not None and self.committed[0] == key:
+            return "lattice", "OK", "following the lattice plan", None, None
+        goal, progress, why = self._lattice_goal(action, s)
+        if goal is None:
+            self.committed = None
+            return "lattice", "BLOCKED", why, None, None
+        if isinstance(goal, tuple) and goal and goal[0] == "uturn":
+            lane = self.lanes[self.lane_id]
+            try:
+                u = onroad.plan_uturn(self.ego, lane, self.lanes[goal[1]], costmap,
+                                      vehicle=self.vehicle)
+            except Exception as err:
+                failures.append(("motion", f"K-turn: {type(err).__name__}: {err}"))
+                return "uturn", "BLOCKED", f"K-turn failed: {err}", None, None
+            if u.status != "OK":
+                self.committed = None
+                return "uturn", "BLOCKED", u.reason, None, None
+            poses = np.vstack([np.column_stack([lg.poses(), np.full(len(lg.poses()),
+                                                                      lg.direction)])
+                               for lg in u.legs])
+            self.committed = [key, poses, 0, progress]
+            return "uturn", "OK", u.reason, None, None
+        goals = goal if isinstance(goal, list) else [goal]
+        if self._lattice is None:
+            self._lattice = car_lattice(self.p.resolution_m)
+        reasons = []
+        for g in goals:
+            try:
+                plan = plan_parking(costmap, self.ego.pose, g, lattice=self._lattice,
+                                    obstacles=costmap,
+                                    max_expansions=self.p.lattice_expansions)
+            except ValueError as err:
+                reasons.append(f"goal ({g[0]:.1f}, {g[1]:.1f}): {err}")
+                continue
+            if plan.result.success and len(plan.poses) > 1:
+                self.committed = [key, plan.poses, 0, progress]
+                return ("lattice", "OK", f"lattice plan {plan.result.status}, "
+                        f"{plan.cost_seconds:.1f} s, eps {plan.result.epsilon:g}", None, None)
+            reasons.append(f"goal ({g[0]:.1f}, {g[1]:.1f}): {plan.result.status} "
+                           f"({plan.result.reason})")
+        self.committed = None
+        failures.append(("motion", "lattice planner: " + "; ".join(reasons)))
+        return "lattice", "BLOCKED", "lattice planner found no path", None, None
+
+    # ------------------------------------------------------------------ vehicle
+    def _advance(self, kind, result, speed_cap) -> np.ndarray:
+        """Move Boss for dt along what motion chose; return the chosen path (n, 3)."""
+        dt = self.p.dt
+        ego = self.ego
+        if kind == "hold" or (result is None and self.committed is None):
+            self.ego = EgoState(ego.x, ego.y, ego.theta, ego.kappa, 0.0)
+            return np.array([ego.pose])
+        if result is not None:
+            c = result.chosen
+            tr = c.trajectory
+            prof = c.profile
+            t = c.t_s
+            x = np.interp(dt, t, c.poses[:, 0])
+            y = np.interp(dt, t, c.poses[:, 1])
+            th = c.poses[:, 2]
+            k = int(np.clip(np.searchsorted(t, dt) - 1, 0, len(t) - 2))
+            u = (dt - t[k]) / (t[k + 1] - t[k])
+            theta = float(_wrap(th[k] + u * _wrap(th[k + 1] - th[k])))
+            T = prof.total_time_s
+            s_now, v = prof.at_time(min(dt, T)) if prof.length_m > 0 else (0.0, 0.0)
+            if dt > T and prof.v_final_mps > 0:
+                v = prof.v_final_mps
+            kappa = float(np.interp(min(float(s_now), tr.length_m), tr.s_m, tr.kappa_per_m))
+            step = math.hypot(x - ego.x, y - ego.y)
+            self.route_s += step
+            self.ego = EgoState(float(x), float(y), theta, kappa, max(float(v), 0.0))
+            return np.column_stack([tr.x_m, tr.y_m, tr.theta_rad])
+        key, poses, i, progress = self.committed
+        v = max(min(speed_cap, 2.0), 0.5)
+        seg = np.hypot(*np.diff(poses[:, :2], axis=0).T)
+        budget = v * dt
+        start = i
+        while i < len(poses) - 1 and budget > 0:
+            budget -= seg[i]
+            i += 1
+        moved = float(np.sum(seg[start:i])) if i > start else 0.0
+        sign = poses[i, 3] if i < len(poses) else 1.0
+        self.route_s += moved * (1.0 if sign > 0 else -1.0)
+        x, y, th = poses[i, :3]
+        self.committed[2] = i
+        done = i >= len(poses) - 1
+        self.ego = EgoState(float(x), float(y), float(_wrap(th)), 0.0, 0.0 if done else v)
+        return poses[:, :3]
+
+    # ------------------------------------------------------------------ one cycle
+    def step(self) -> CycleRecord:
+        """Run one cycle and append its record to :attr:`log`."""
+        events, failures = list(self.pending_events), []
+        self.pending_events = []
+        t = self.time
+        ego0 = (self.ego.x, self.ego.y, self.ego.theta, self.ego.kappa, self.ego.v)
+        # world
+        tracks = self._cars(t)
+        predictions = [predict(tr, 6.0, 0.5) for tr in tracks]
+        visible = self._visible()
+        self._detect_blockages(visible, events)
+        costmap = self._costmap_window(visible)
+        # localisation + mission
+        s, d = self._localise(events)
+        self._settled = (abs(d) <= self.p.settle_m and abs(_wrap(
+            self.ego.theta - float(self.lanes[self.lane_id].heading_at(max(s, 0.0))))) < 0.1)
+        if self.k == 0:
+            r0 = self.planner.route(self._next_node(s), t)
+            events.insert(0, f"start on lane {self.lane_id}, route through "
+                          f"{len(self.planner.checkpoints)} checkpoint(s)"
+                          if r0.success else f"start: {r0.reason}")
+        node = self._mission(s, events, failures)
+        # behavior
+        obs = self._observation(s, node, tracks, events)
+        n_before = len(self.executive.log)
+        try:
+            action = self.executive.tick(obs)
+        except Exception as err:
+            failures.append(("behavior", f"{type(err).__name__}: {err}"))
+            action = Action(t, self.executive.state, Goal("lane", obs.lane, obs.route_s,
+                                                          "stand-in: stop"), 0.0, "on_road",
+                            reason="executive failed: stop")
+        for _, a, b, why in self.executive.log[n_before:]:
+            events.append(f"behavior: {a} -> {b} ({why})")
+        if action.state == State.PROCEED and self.lane_id not in self.passed_stop \
+                and self._stop_point(self.lane_id) is not None:
+            self.passed_stop.add(self.lane_id)
+        pending = self.pending_events
+        events += pending
+        self.pending_events = []
+        # motion
+        kind, status, why, _, result = self._motion(action, s, tracks, costmap, failures)
+        if status == "BLOCKED" and (not self.log or self.log[-1].status != "BLOCKED"):
+            failures.append(("motion", f"{kind} planner BLOCKED: {why}"))
+        self.status = status
+        # vehicle
+        path = self._advance(kind, result, action.speed_cap)
+        # a sanity check of the whole loop: Boss must never touch anything
+        fp = self.ego_footprint()
+        for i in visible:
+            if polygons_overlap(fp, self.obstacle_polys[i]):
+                events.append(f"COLLISION with obstacle {i}")
+        for tr in self._cars(t + self.p.dt):
+            if polygons_overlap(fp, tr.footprint()):
+                events.append(f"COLLISION with car {tr.id}")
+        rec = CycleRecord(self.k, t, ego0, self.lane_id, s, obs.route_s, node,
+                          list(self.route), obs, action, str(action.state.value), kind,
+                          status, why, path, result, tracks, predictions, visible, events,
+                          failures)
+        self.log.append(rec)
+        self.k += 1
+        self.time = round((self.k) * self.p.dt, 9)
+        if self.planner.done:
+            self.done, self.reason = True, "mission complete"
+        return rec
+
+
+def run_stack(scenario: Scenario | None = None, *, t_max: float = 90.0,
+              params: StackParams | None = None) -> StackRun:
+    """Run the stack on ``scenario`` until the mission is complete or ``t_max`` seconds.
+
+    Parameters
+    ----------
+    scenario : Scenario, optional
+        Default :func:`small_scenario`.
+    t_max : float
+        Simulated seconds at most (the run never hangs).
+    params : StackParams, optional
+
+    Returns
+    -------
+    StackRun
+
+    Raises
+    ------
+    ValueError
+        For a non-positive ``t_max``.
+    """
+    if not (isinstance(t_max, (int, float)) and math.isfinite(t_max) and t_max > 0):
+        raise ValueError(f"t_max must be a positive number of seconds, got {t_max!r}")
+    stack = Stack(scenario or small_scenario(), params)
+    while not stack.done and stack.time < t_max - 1e-9:
+        stack.step()
+    reason = stack.reason or f"time limit {t_max:g} s reached"
+    if stack.log and not stack.done:
+        stack.log[-1].events.append(f"stopped: {reason}")
+    return StackRun(stack.sc, stack.log, stack.planner, stack.executive, stack.done, reason,
+                    stack.p.dt)

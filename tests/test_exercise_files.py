@@ -1,5 +1,6 @@
 """exercises/ is generated from solutions/ and is current; stubs replace every solution."""
 
+import importlib.util
 import subprocess
 import sys
 from pathlib import Path
@@ -7,8 +8,17 @@ from pathlib import Path
 import nbformat
 
 ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "tools"))  # tools/ is scripts, not a package
-from make_exercises import strip_solutions  # noqa: E402
+
+
+def load_tool(name):
+    """Import a script of tools/ (scripts, not a package) by its path."""
+    spec = importlib.util.spec_from_file_location(name, ROOT / "tools" / f"{name}.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+strip_solutions = load_tool("make_exercises").strip_solutions
 
 
 def test_exercises_are_current():

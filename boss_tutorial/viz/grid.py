@@ -16,7 +16,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.colors import ListedColormap, to_rgba
 from matplotlib.lines import Line2D
-from matplotlib.patches import Patch
+from matplotlib.patches import Patch, Rectangle
 
 from ..search.costs import COST_SCALE
 
@@ -115,6 +115,12 @@ def draw_grid(ax, grid, *, start=None, goal=None, path=None, OPEN=None, CLOSED=N
         handles.append(Patch(color=colour, alpha=0.75, label=name))
     if overlay[..., 3].any():
         ax.imshow(overlay, interpolation="nearest", zorder=1)
+        if max(grid.width, grid.height) <= 30:
+            # keep dangerous terrain visible under OPEN/CLOSED: hatch it on top
+            covered = (classes == 1) & (overlay[..., 3] > 0)
+            for y, x in np.argwhere(covered):
+                ax.add_patch(Rectangle((x - 0.5, y - 0.5), 1, 1, fill=False, lw=0,
+                                       hatch="////", edgecolor=COLORS["dangerous"], zorder=2))
     if path:
         xs, ys = _cells(grid, path)
         ax.plot(xs, ys, "-", color=COLORS["path"], lw=2.2, zorder=5)

@@ -227,3 +227,27 @@ def test_boss_like_model():
     assert g.solve(goal, speed_m_s=2.0).converged
     res = g.solve(goal, speed_m_s=12.0)
     assert not res.converged and res.reason.startswith(CURVATURE_LIMITS), res.reason
+
+
+def test_draw_fan_colours_match_its_colorbar(gen):
+    """The fan's colours and its (optional) colour bar use one symmetric norm."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from boss_tutorial.viz.trajectories import draw_fan
+
+    goals = [(12.0, y, th) for y, th in [(-3.0, -0.4), (0.0, 0.0), (2.0, 0.6)]]
+    fan = [(g, gen.solve(g).trajectory) for g in goals]
+    fig, ax = plt.subplots()
+    sm = draw_fan(ax, fan, color_by="theta", colorbar=True)
+    assert sm.norm.vmin == pytest.approx(-math.degrees(0.6))
+    assert sm.norm.vmax == pytest.approx(math.degrees(0.6))
+    colorbar_axes = [a for a in fig.axes if a is not ax]
+    assert len(colorbar_axes) == 1 and "θ_f [deg]" in colorbar_axes[0].get_ylabel()
+    # the line to the goal at +0.6 rad has the colour bar's top colour
+    assert np.allclose(ax.lines[4].get_color(), sm.to_rgba(math.degrees(0.6)))
+    with pytest.raises(ValueError, match="color_by"):
+        draw_fan(ax, fan, color_by="x")
+    plt.close(fig)

@@ -132,19 +132,37 @@ def draw_curvature(ax, result_or_trajectory, *, knots=None, kappa_max: float | N
 
 
 def draw_fan(ax, fan, *, title: str = "lookup-table trajectories", color_by: str = "y",
-             lw: float = 0.9):
-    """Draw the trajectories of :meth:`TrajectoryTable.fan`, coloured by goal y or heading."""
+             lw: float = 0.9, alpha: float = 0.85, colorbar: bool = False):
+    """Draw the trajectories of :meth:`TrajectoryTable.fan`, coloured by goal y or heading.
+
+    ``color_by="y"`` colours by the goal's lateral offset ``y_f`` (m), ``"theta"`` by its
+    heading ``theta_f`` (shown in degrees). With ``colorbar=True`` a labelled colour bar
+    is added next to ``ax``. Returns the :class:`matplotlib.cm.ScalarMappable` of the
+    colours (``None`` for an empty fan).
+    """
+    if color_by not in ("y", "theta"):
+        raise ValueError(f"color_by must be 'y' or 'theta', got {color_by!r}")
     if not fan:
         ax.text(0.5, 0.5, "no valid entries", transform=ax.transAxes, ha="center")
-        return
-    values = np.array([g[1] if color_by == "y" else g[2] for g, _ in fan])
+        return None
+    if color_by == "y":
+        values = np.array([g[1] for g, _ in fan])
+        label = "goal lateral offset y_f [m]"
+    else:
+        values = np.degrees([g[2] for g, _ in fan])
+        label = "goal heading θ_f [deg]"
     span = max(np.abs(values).max(), 1e-9)
     cmap = plt.get_cmap("coolwarm")
+    norm = plt.Normalize(-span, span)
     for (goal, tr), v in zip(fan, values):
-        ax.plot(tr.x_m, tr.y_m, color=cmap(0.5 + 0.5 * v / span), lw=lw, alpha=0.85)
+        ax.plot(tr.x_m, tr.y_m, color=cmap(norm(v)), lw=lw, alpha=alpha)
         ax.plot([goal[0]], [goal[1]], ".", color="k", ms=2.5)
     draw_footprint(ax, (0.0, 0.0, 0.0), edgecolor="0.2")
     _frame(ax, title)
+    mappable = plt.cm.ScalarMappable(norm=norm, cmap=cmap)
+    if colorbar:
+        ax.figure.colorbar(mappable, ax=ax, label=label)
+    return mappable
 
 
 def plot_solution(result, *, figsize=(10, 3.6)):

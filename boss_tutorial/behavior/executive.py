@@ -548,7 +548,7 @@ class BehavioralExecutive:
         if obs.planner_status == "BLOCKED" or stuck:
             self.recovery.failed(obs.time, obs.route_s, self.recovery.context, obs.edge)
             self.monitor.reset(obs.time, obs.route_s)
-            self._reason = f"recovery level {self.recovery.level} failed: escalate"
+            self._reason = f"recovery attempt failed: escalate to level {self.recovery.level}"
 
     def _maybe_trigger_recovery(self, obs: Observation) -> bool:
         st = self.state

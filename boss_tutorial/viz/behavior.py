@@ -92,8 +92,9 @@ def draw_state_machine(current: State | None = None, ax=None, visited=(),
         ax.add_patch(FancyBboxPatch((x0, y0), x1 - x0, y1 - y0,
                                     boxstyle="round,pad=0.05,rounding_size=0.3",
                                     fc=CONTEXT_COLOR[ctx], ec="none", alpha=0.55, zorder=0))
-        ax.text(x0 + 0.15, y1 - 0.12, ctx, fontsize=8, fontweight="bold", va="top",
-                color="0.35")
+        # ZONE's top-left corner is where the arrows from ROAD come in: label it below
+        ax.text(x0 + 0.15, y0 + 0.12 if ctx == "ZONE" else y1 - 0.12, ctx, fontsize=8,
+                fontweight="bold", va="bottom" if ctx == "ZONE" else "top", color="0.35")
     er = STATE_POS[State.ERROR_RECOVERY]
     for src, dsts in TRANSITIONS.items():
         for dst in dsts:
@@ -104,15 +105,20 @@ def draw_state_machine(current: State | None = None, ax=None, visited=(),
             if src in _ROAD and src != State.LANE_KEEP and dst not in _ROAD:
                 continue                       # summarised: drawn from LANE_KEEP
             _arrow(ax, STATE_POS[src], STATE_POS[dst])
-    # summaries: into ERROR_RECOVERY from each panel, and back ("resume")
+    # summaries: into ERROR_RECOVERY from each panel, and back ("resume") to the ROAD
+    # panel; the labels sit in the empty strip under the panels, clear of every arrow
     for p0 in ((-3.4, -2.2), (2.1, -0.4), (2.1, -3.4)):
-        _arrow(ax, p0, er, rad=0.0, shrink=2 if p0[1] != -3.4 else 2, ls="--")
-    ax.text(-0.6, -2.55, "BLOCKED or\nno progress", fontsize=7, color="0.35", ha="center")
-    _arrow(ax, er, STATE_POS[State.LANE_KEEP], rad=-0.25)
-    ax.text(-0.2, -1.45, "progress:\nresume", fontsize=7, color="0.35", ha="left")
+        _arrow(ax, p0, er, rad=0.0, shrink=2, ls="--")
+    ax.text(-0.25, -3.55, "BLOCKED or no progress\n(from any state that moves)", fontsize=7,
+            color="0.35", ha="center", va="top")
+    _arrow(ax, (er[0] - _BOX_W / 2, er[1]), (-6.8, -2.2), rad=-0.3, shrink=2)
+    ax.text(-6.9, -3.55, "10 m of progress: back to\nthe state it left", fontsize=7,
+            color="0.35", ha="center", va="top")
     if current is not None:
+        # out of ERROR RECOVERY the arrows bow upwards, clear of the labels under the panels
+        rad = -0.12 if current == State.ERROR_RECOVERY else 0.12
         for dst in TRANSITIONS[current]:
-            _arrow(ax, STATE_POS[current], STATE_POS[dst], lit=True)
+            _arrow(ax, STATE_POS[current], STATE_POS[dst], lit=True, rad=rad)
     for state, (x, y) in STATE_POS.items():
         is_cur = state == current
         fc = "firebrick" if is_cur else CONTEXT_COLOR[state.context]

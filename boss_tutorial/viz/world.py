@@ -30,6 +30,8 @@ from ..world.inflation import (
 #: Colours of the three classes of Boss's map (slides: free, dangerous, lethal).
 FREE_COLOR = "#ffffff"
 LETHAL_COLOR = "#1a1a1a"
+#: Lethal cells that are not obstacles (inscribed, or soon occupied by a moving obstacle).
+INFLATED_LETHAL_COLOR = "#8c8c8c"
 DANGEROUS_CMAP = "YlOrRd"
 #: Colours of the inflation zones, in the order of ``ZONE_*`` (free .. obstacle).
 ZONE_COLORS = ("#ffffff", "#fde9b5", "#f59b42", "#c0392b", "#1a1a1a")
@@ -54,8 +56,32 @@ def _legend_below(ax, handles, ncol=None):
               ncol=ncol or len(handles), fontsize=8, frameon=False)
 
 
+def costmap_legend_handles(obstacle_cells: bool = False,
+                           lethal_label: str = "inscribed: lethal (inf)") -> list:
+    """Legend patches for :func:`draw_costmap`: free, dangerous, lethal (and, when the map
+    was drawn with ``obstacle_cells``, the obstacles apart from the other lethal cells).
+
+    Examples
+    --------
+    >>> [h.get_label() for h in costmap_legend_handles()]
+    ['free (1)', 'dangerous (> 1, colour bar)', 'lethal (inf)']
+    >>> [h.get_label() for h in costmap_legend_handles(True)][-2:]
+    ['inscribed: lethal (inf)', 'obstacle']
+    """
+    handles = [Patch(facecolor=FREE_COLOR, edgecolor="0.5", label="free (1)"),
+               Patch(facecolor=plt.get_cmap(DANGEROUS_CMAP)(0.6), edgecolor="0.5",
+                     label="dangerous (> 1, colour bar)")]
+    if obstacle_cells:
+        handles += [Patch(facecolor=INFLATED_LETHAL_COLOR, edgecolor="0.5", label=lethal_label),
+                    Patch(facecolor=LETHAL_COLOR, edgecolor="0.5", label="obstacle")]
+    else:
+        handles.append(Patch(facecolor=LETHAL_COLOR, edgecolor="0.5", label="lethal (inf)"))
+    return handles
+
+
 def draw_costmap(costmap: CostMap, ax=None, *, legend: bool = True, colorbar: bool = True,
-                 title: str | None = None, max_cost: float | None = None):
+                 title: str | None = None, max_cost: float | None = None,
+                 obstacle_cells=None, lethal_label: str = "inscribed: lethal (inf)"):
     """Draw a cost map: free white, dangerous shaded by its multiplier, lethal black.
 
     Parameters
@@ -63,38 +89,59 @@ def draw_costmap(costmap: CostMap, ax=None, *, legend: bool = True, colorbar: bo
     costmap : CostMap
     ax : matplotlib Axes, optional
     legend : bool
-        Add a free / dangerous / lethal legend.
+        Add a free / dangerous / lethal legend (the handles are
+        :func:`costmap_legend_handles`, to merge with your own).
     colorbar : bool
         Add a colour bar of the dangerous multipliers (log scale).
     max_cost : float, optional
         Top of the colour scale (default: the largest finite cost).
+    obstacle_cells : array of bool, optional
+        The cells of the obstacles themselves, before inflation (same shape as the map).
+        When given, they are drawn black and the other lethal cells (inscribed, or about to
+        be occupied by a moving obstacle) grey, so the two are told apart.
+    lethal_label : str
+        Legend label of those other lethal cells.
 
     Returns
     -------
     matplotlib Axes
+
+    Raises
+    ------
+    ValueError
+        ``obstacle_cells`` does not have the map's shape.
     """
-    ax = _new_axes(ax)
     cost = costmap.cost
+    if obstacle_cells is not None:
+        obstacle_cells = np.asarray(obstacle_cells, dtype=bool)
+        if obstacle_cells.shape != cost.shape:
+            raise ValueError(f"obstacle_cells has shape {obstacle_cells.shape}, "
+                             f"the map {cost.shape}")
+    ax = _new_axes(ax)
     finite = cost[np.isfinite(cost)]
     top = max_cost if max_cost is not None else (finite.max() if finite.size else 2.0)
     top = max(top, 1.0001)
     ext = extent(costmap)
     # free cells and lethal cells first, then the dangerous ones on top in colour
     base = np.where(np.isinf(cost), 1, 0)
-    ax.imshow(base, origin="lower", extent=ext, interpolation="nearest",
-              cmap=ListedColormap([FREE_COLOR, LETHAL_COLOR]), vmin=0, vmax=1)
+    if obstacle_cells is not None:
+        base = np.where(np.isinf(cost) & ~obstacle_cells, 1, np.where(obstacle_cells, 2, 0))
+        colours = ListedColormap([FREE_COLOR, INFLATED_LETHAL_COLOR, LETHAL_COLOR])
+    else:
+        colours = ListedColormap([FREE_COLOR, LETHAL_COLOR])
+    ax.imshow(base, origin="lower", extent=ext, interpolation="nearest", cmap=colours,
+              vmin=0, vmax=colours.N - 1)
     danger = np.ma.masked_where(~(np.isfinite(cost) & (cost > 1)), cost)
     im = ax.imshow(danger, origin="lower", extent=ext, interpolation="nearest",
                    cmap=DANGEROUS_CMAP, norm=LogNorm(vmin=1.0, vmax=top))
     if colorbar and danger.count():
         cb = ax.figure.colorbar(im, ax=ax, fraction=0.035, pad=0.02)
-        cb.set_label("cost multiplier (dangerous)")
+        ticks = [t for t in (1, 2, 5, 10, 20, 50, 100, 200, 500) if t <= top] + [top]
+        cb.set_ticks(sorted(set(ticks)), labels=[f"{t:g}" for t in sorted(set(ticks))])
+        cb.minorticks_off()
+        cb.set_label("cost multiplier (log scale)")
     if legend:
-        handles = [Patch(facecolor=FREE_COLOR, edgecolor="0.5", label="free (1)"),
-                   Patch(facecolor=plt.get_cmap(DANGEROUS_CMAP)(0.6), edgecolor="0.5",
-                         label="dangerous (> 1)"),
-                   Patch(facecolor=LETHAL_COLOR, edgecolor="0.5", label="lethal (inf)")]
-        _legend_below(ax, handles)
+        _legend_below(ax, costmap_legend_handles(obstacle_cells is not None, lethal_label))
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
     ax.set_aspect("equal")

@@ -23,7 +23,7 @@ lecture slides (``boss_spec.md`` section 6.3)::
           remove the state s with the minimum key from OPEN
           if g(s) > rhs(s): g(s) = rhs(s); CLOSED = CLOSED + {s}
                             for all s' in Pred(s): UpdateState(s')
-          else:             g(s) = inf            # the slide prints "g(s) = 1": a typo
+          else:             g(s) = inf            # slide text: "g(s) = 1" (typo, or ∞ lost)
                             for all s' in Pred(s) + {s}: UpdateState(s')
 
     Main(): g = rhs = inf, rhs(s_goal) = 0, eps = eps_0, insert s_goal; ComputeOrImprovePath()

@@ -362,3 +362,31 @@ def test_recovery_goals_escalate():
     assert len(g3) == 4 and g3[-1][:2] == (5.0, 5.0)
     assert abs(math.remainder(g3[-1][2] - (-math.pi / 2), 2 * math.pi)) < 1e-12
     assert g3[1] == pytest.approx((2.0, 13.0, math.pi / 2))
+
+
+def test_path_legs_split_at_every_switch():
+    """viz.lattice.path_legs: legs partition the path, alternate direction, and agree
+    with path_summary (metres per direction, switches + 1 legs) on random drives."""
+    import itertools
+
+    from boss_tutorial.viz.lattice import path_legs, path_summary
+
+    graph = LatticeGraph(car_lattice(0.5), CostMap(np.ones((80, 80)), resolution=0.5))
+    rng = np.random.default_rng(3)
+    for _ in range(20):
+        path = [graph.state(40, 40, int(rng.integers(16)), FORWARD)]
+        for _ in range(int(rng.integers(1, 12))):
+            moving = [v for v, _ in graph.successors(path[-1]) if graph.coords[v][3] != STOPPED]
+            path.append(moving[int(rng.integers(len(moving)))])
+        dirs = [graph.coords[v][3] for v in path[1:]]
+        legs = path_legs(graph, path)
+        expect = [(("forward" if d == FORWARD else "reverse"), len(list(g)))
+                  for d, g in itertools.groupby(dirs)]
+        assert [(leg["direction"], leg["primitives"]) for leg in legs] == expect
+        assert legs[0]["first"] == 0 and legs[-1]["last"] == len(path) - 1
+        assert all(a["last"] == b["first"] for a, b in zip(legs, legs[1:]))
+        summary = path_summary(graph, path)
+        assert len(legs) == summary["switches"] + 1
+        for name in ("forward", "reverse"):
+            total = sum(leg["length_m"] for leg in legs if leg["direction"] == name)
+            assert total == pytest.approx(summary[f"{name}_m"], abs=0.01 * len(legs))

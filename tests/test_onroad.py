@@ -256,6 +256,43 @@ def test_defensive_driving_for_an_oncoming_car_in_our_lane():
                 params=SMALL).defensive is None
 
 
+
+def _ego_pose_at(cand, t):
+    """Rear-axle pose at time ``t`` from the chosen profile and trajectory (standing after
+    a stop), recomputed here rather than read from the planner's samples."""
+    tr, prof = cand.trajectory, cand.profile
+    s, _ = prof.at_time(min(t, prof.total_time_s))
+    s = min(float(s), tr.length_m)
+    return (float(np.interp(s, tr.s_m, tr.x_m)), float(np.interp(s, tr.s_m, tr.y_m)),
+            float(np.interp(s, tr.s_m, tr.theta_rad)))
+
+
+@pytest.mark.parametrize("y_onc", [0.5, 1.0, 1.5])
+def test_defensive_stop_does_not_overlap_the_oncoming_car_after_T_safe(y_onc):
+    """Regression: a defensive stop at d = -1 was returned as OK although the oncoming car
+    (predicted straight on at 8 m/s) drove into the standing Boss at t = 3.2 s, just after
+    T_safe. An accepted plan must clear the oncoming car over the whole horizon."""
+    small = OnRoadParams(offsets_m=(-1.0, -0.5, 0.0, 0.5, 1.0), sharp=False)
+    onc = Track("onc", (60.0, y_onc, math.pi), speed=8.0)
+    res = plan(EgoState(10.0, 0.0, 0.0, v=10.0), STRAIGHT, tracks=[onc], params=small)
+    assert res.defensive is not None and res.defensive.stop
+    m = res.params.dynamic_margin_m
+    other = [box_polygon(60.0 - 8.0 * t, y_onc, math.pi, onc.length + 2 * m, onc.width + 2 * m)
+             for t in res.chosen.t_s]
+    hits = [t for t, o in zip(res.chosen.t_s, other)
+            if rects_overlap(body(_ego_pose_at(res.chosen, t)), o)]
+    if res.status in (OK, SLOW):
+        assert res.chosen.t_s[-1] >= res.params.horizon_s - 1e-9
+        assert not hits, f"accepted plan meets the oncoming car at t = {hits[0]:.1f} s"
+    else:
+        assert res.status == BLOCKED
+    if y_onc == 0.5:
+        # nothing in [-1, 1] m clears a car 0.5 m left of the centre-line: BLOCKED
+        assert res.status == BLOCKED and hits and hits[0] > res.params.T_safe_s
+    if y_onc == 1.5:
+        assert res.status == OK and res.chosen.d_goal_m == pytest.approx(-1.0)
+
+
 # --------------------------------------------------------------------------- U-turn
 def test_uturn_k_turn_fits_between_the_curbs():
     W = 4.5

@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 
 from boss_tutorial.behavior.executive import GOAL_KINDS, TRANSITIONS, Action, State
+from boss_tutorial.behavior.recovery import ROAD_LEVELS
 from boss_tutorial.sim.stack import run_stack, small_scenario
 
 T_LIMIT = 70.0
@@ -179,10 +180,27 @@ def test_blocked_road_error_recovery_takes_over_and_the_log_says_why(blocked_run
     levels = [r.action.recovery.level for r in log if r.action.recovery is not None]
     assert max(levels) >= 6                   # reached the U-turn level
     assert any("error recovery reported a blockage" in e for _, e in blocked_run.events)
+    # the ladder cycles: within one episode it wraps from the last level back to level 1
+    recs = [r.action.recovery for r in log if r.action.recovery is not None]
+    assert any(a.cycle >= 1 and a.level == 1 for a in recs)
     sc = blocked_run.scenario
     barrier = sc.obstacles[0].polygon().vertices
     assert all(not _overlap(_ego_box(p), barrier) for _, p in _poses_between(blocked_run))
 
+
+
+def test_reaching_a_recovery_goal_keeps_the_escalation_level(blocked_run):
+    """Regression: backing up to its recovery goal and driving on must not start the ladder
+    over; the next failure escalates (only 10 m of progress along the route resets it)."""
+    log = blocked_run.log
+    drive_on = [t for t, e in blocked_run.events if "recovery goal reached" in e]
+    assert drive_on
+    for t in drive_on:
+        before = [r.action.recovery for r in log if r.time <= t and r.action.recovery]
+        after = [r.action.recovery for r in log if r.time > t and r.action.recovery]
+        if after:
+            assert after[0].attempt == before[-1].attempt + 1
+            assert after[0].level == before[-1].level % len(ROAD_LEVELS) + 1
 
 def test_bad_input_is_rejected():
     with pytest.raises(ValueError, match="t_max"):

@@ -1079,18 +1079,23 @@ def recovery_goals(pose, level: int, *, ahead_m: float = 10.0) -> list:
 
     Boss's error recovery "uses the same lattice planner, has error level, never gives
     up" [brief]; the levels themselves belong to the behavioral executive
-    (:mod:`boss_tutorial.behavior`). This helper only turns a level into goal poses for
-    the lattice, more permissive as the level rises:
+    (:mod:`boss_tutorial.behavior.recovery`, ``ROAD_LEVELS``: 8 levels, reverse at 5,
+    U-turn at 6). This helper's ``level`` is a *search width*, not the executive's level
+    number: it only turns a width into goal poses for the lattice, more permissive as the
+    width grows:
 
-    * level 1: straight ahead ``ahead_m`` (a way around the blockage, same direction);
-    * level 2: the level-1 goal, then 3 m to the left and right of it (leave the lane);
-    * level >= 3: also a U-turn: the current position facing the opposite way.
+    * width 1: straight ahead ``ahead_m`` (a way around the blockage, same direction;
+      the kind of goal of the executive's levels 1-3);
+    * width 2: the width-1 goal, then 3 m to the left and right of it (leave the lane;
+      like the executive's level 4);
+    * width >= 3: also a U-turn: the current position facing the opposite way (like the
+      executive's level 6). The executive's reverse goal (level 5) is not produced here.
 
     Parameters
     ----------
     pose : (x, y, theta)
     level : int
-        >= 1.
+        The search width, >= 1.
     ahead_m : float
         How far ahead the forward goals lie (m, > 0).
 

@@ -27,6 +27,7 @@ following ``boss_spec.md`` section 4::
              + w_hys |d_goal - d_prev|        (each term normalised to about [0, 1])
            = inf if the footprint touches a lethal cell, or a predicted collision
              (or a too-small gap to the lead car) happens within T_safe
+             (an oncoming car: within the whole prediction horizon)
       OK: argmin; else SLOW: retry with slower / stopping profiles;
       else BLOCKED: stop on the centre trajectory before the first conflict.
 
@@ -82,7 +83,7 @@ REJ_GOAL = "goal"                        # offset curve singular / beyond curvat
 REJ_TRAJGEN = "trajectory generation"    # Newton shooting did not converge
 REJ_STATIC = "static obstacle"           # footprint overlaps a lethal cell
 REJ_PROFILE = "velocity profile"         # no comfortable profile keeps the limits
-REJ_DYNAMIC = "predicted collision"      # overlaps a predicted car within T_safe
+REJ_DYNAMIC = "predicted collision"      # overlaps a predicted car (T_safe; oncoming: horizon)
 REJ_GAP = "distance keeping"             # gap to the lead car below the minimum
 REJECTIONS = (REJ_GOAL, REJ_TRAJGEN, REJ_STATIC, REJ_PROFILE, REJ_DYNAMIC, REJ_GAP)
 
@@ -191,7 +192,9 @@ class OnRoadParams:
     horizon_s, dt_s : float
         Prediction horizon and time step of the space-time check.
     T_safe_s : float
-        A predicted collision before this time rejects the trajectory.
+        A predicted collision before this time rejects the trajectory. An oncoming car
+        (heading within 45 degrees of the opposite of the lane's) is checked over the
+        whole ``horizon_s`` instead: it is the car that drives into a stopped Boss.
     phi_scale_m : float
         Proximity ``phi(d) = exp(-d / phi_scale)``, ``d`` the clearance to a predicted car.
     min_gap_m : float
@@ -693,6 +696,34 @@ class _Moving:
     oncoming: bool
 
 
+def _relative_heading(track: Track, lane: Lane) -> float:
+    """|track heading - lane heading| at the track's projection, in [0, pi]."""
+    s, _ = lane.project(track.pose[0], track.pose[1])
+    return abs(float(wrap_angle(track.pose[2] - lane.heading_at(s))))
+
+
+def collision_window_s(track: Track, lane, params: OnRoadParams | None = None) -> float:
+    """How far ahead a predicted overlap with ``track`` rejects a trajectory (s).
+
+    ``T_safe_s`` for most cars; the whole ``horizon_s`` for an oncoming one (moving, heading
+    within 45 degrees of the opposite of the lane's), which closes at the sum of both speeds
+    and would drive into a Boss that has stopped.
+
+    Examples
+    --------
+    >>> lane = Lane([(0.0, 0.0), (100.0, 0.0)])
+    >>> p = OnRoadParams()
+    >>> collision_window_s(Track("a", (50.0, 0.0, math.pi), speed=8.0), lane, p)
+    6.0
+    >>> collision_window_s(Track("b", (50.0, 0.0, 0.0), speed=8.0), lane, p)
+    3.0
+    """
+    params = OnRoadParams() if params is None else params
+    lane = _as_lane(lane, "lane")
+    oncoming = _relative_heading(track, lane) > 3 * math.pi / 4 and track.is_moving
+    return params.horizon_s if oncoming else params.T_safe_s
+
+
 def _moving(tracks, lane: Lane, params: OnRoadParams) -> list:
     out = []
     for tr in tracks:
@@ -700,8 +731,7 @@ def _moving(tracks, lane: Lane, params: OnRoadParams) -> list:
             raise TypeError(f"tracks must be Track objects, got {type(tr).__name__}")
         pr = predict(tr, params.horizon_s, params.dt_s)
         sd = np.array([lane.project(x, y) for x, y in zip(pr.x, pr.y)])
-        th_lane = lane.heading_at(sd[0, 0])
-        rel = abs(float(wrap_angle(tr.pose[2] - th_lane)))
+        rel = _relative_heading(tr, lane)
         out.append(_Moving(tr, pr, [tr.footprint(p) for p in pr.poses()], sd[:, 0], sd[:, 1],
                            rel < math.pi / 4, rel > 3 * math.pi / 4 and tr.is_moving))
     return out
@@ -934,7 +964,10 @@ def _dynamic_check(cand: Candidate, ego: EgoState, lane: Lane, gl: Lane, s_g: fl
                                 m.track.width + 2 * params.dynamic_margin_m)
             clear = polygon_distance(box, m.boxes[kk])
             phi[k] = max(phi[k], math.exp(-clear / params.phi_scale_m))
-            if t[k] <= params.T_safe_s + 1e-9 and polygons_overlap(box, other):
+            # an oncoming car closes at the sum of both speeds and a stopped Boss cannot
+            # get out of its way: check it over the whole horizon, not only T_safe
+            t_check = params.horizon_s if m.oncoming else params.T_safe_s  # collision_window_s
+            if t[k] <= t_check + 1e-9 and polygons_overlap(box, other):
                 return (REJ_DYNAMIC, f"{REJ_DYNAMIC} with track {m.track.id!r} at "
                         f"t = {t[k]:.1f} s (margin {params.dynamic_margin_m:.1f} m)",
                         float(t[k]), float(phi.mean()))

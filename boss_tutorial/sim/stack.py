@@ -678,7 +678,9 @@ class Stack:
             prev = [lid for lid in self.passed_stop]
             goal_reached = (self.lane_id not in prev and s >= vp.rear_overhang_m)
         elif self.committed is not None and self.committed[2] >= len(self.committed[1]) - 1:
-            goal_reached = self.committed[3]
+            # the end of a lattice manoeuvre (also backing up): the executive drives on but
+            # keeps its recovery level; only 10 m of progress along the route resets it
+            goal_reached = True
         seg = self.net.lanes[self.lane_id].segment
         limit = self.sc.mission.speed_limits.get(seg)
         return Observation(time=self.time, ego_speed=self.ego.v, route_s=self.route_s,
@@ -771,29 +773,30 @@ class Stack:
         return "on_road", res.status, res.reason, None, res
 
     def _lattice_goal(self, action: Action, s: float):
-        """A goal pose for a lattice action, and whether reaching it counts as progress."""
+        """A goal for a lattice action (a pose, a list of poses or ``("uturn", lane)``), and
+        why there is none."""
         ego = self.ego
         rec = action.recovery
         if action.goal.kind == "u_turn" or (rec is not None and rec.spec.name == "U-turn"):
             opp = [lid for lid in self._segment_lanes(self.lane_id)
                    if not self._same_direction(lid, self.lane_id)]
             if not opp:
-                return None, False, "no opposite-direction lane to turn into"
-            return ("uturn", opp[0]), True, ""
+                return None, "no opposite-direction lane to turn into"
+            return ("uturn", opp[0]), ""
         if rec is not None and rec.spec.offset is not None and rec.spec.offset < 0:
             c, sn = math.cos(ego.theta), math.sin(ego.theta)
             d = -rec.spec.offset
-            return (ego.x - d * c, ego.y - d * sn, ego.theta), False, ""
+            return (ego.x - d * c, ego.y - d * sn, ego.theta), ""
         level = 1 if rec is None else min(rec.level - 5, 3) if rec.level > 5 else 1
         goals = recovery_goals(ego.pose, max(level, 1), ahead_m=15.0)
-        return goals, True, ""
+        return goals, ""
 
     def _lattice_motion(self, action: Action, s: float, costmap, failures):
         key = (action.state, action.goal.description,
                action.recovery.attempt if action.recovery else 0)
         if self.committed is not None and self.committed[0] == key:
             return "lattice", "OK", "following the lattice plan", None, None
-        goal, progress, why = self._lattice_goal(action, s)
+        goal, why = self._lattice_goal(action, s)
         if goal is None:
             self.committed = None
             return "lattice", "BLOCKED", why, None, None
@@ -811,7 +814,7 @@ class Stack:
             poses = np.vstack([np.column_stack([lg.poses(), np.full(len(lg.poses()),
                                                                       lg.direction)])
                                for lg in u.legs])
-            self.committed = [key, poses, 0, progress]
+            self.committed = [key, poses, 0]
             return "uturn", "OK", u.reason, None, None
         goals = goal if isinstance(goal, list) else [goal]
         if self._lattice is None:
@@ -826,7 +829,7 @@ class Stack:
                 reasons.append(f"goal ({g[0]:.1f}, {g[1]:.1f}): {err}")
                 continue
             if plan.result.success and len(plan.poses) > 1:
-                self.committed = [key, plan.poses, 0, progress]
+                self.committed = [key, plan.poses, 0]
                 return ("lattice", "OK", f"lattice plan {plan.result.status}, "
                         f"{plan.cost_seconds:.1f} s, eps {plan.result.epsilon:g}", None, None)
             reasons.append(f"goal ({g[0]:.1f}, {g[1]:.1f}): {plan.result.status} "
@@ -863,7 +866,7 @@ class Stack:
             self.route_s += step
             self.ego = EgoState(float(x), float(y), theta, kappa, max(float(v), 0.0))
             return np.column_stack([tr.x_m, tr.y_m, tr.theta_rad])
-        key, poses, i, progress = self.committed
+        key, poses, i = self.committed
         v = max(min(speed_cap, 2.0), 0.5)
         seg = np.hypot(*np.diff(poses[:, :2], axis=0).T)
         budget = v * dt

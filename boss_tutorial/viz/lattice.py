@@ -177,3 +177,152 @@ def path_summary(graph, path) -> dict:
     switches = sum(1 for a, b in zip(dirs, dirs[1:]) if a != b)
     return {"primitives": len(prims), "forward_m": round(forward, 2),
             "reverse_m": round(reverse, 2), "switches": switches}
+
+
+def path_legs(graph, path) -> list:
+    """Split a lattice path at its direction switches.
+
+    Parameters
+    ----------
+    graph : LatticeGraph
+    path : list of state ids
+
+    Returns
+    -------
+    list of dict
+        One per leg, in order: ``direction`` (``"forward"``/``"reverse"``), ``length_m``,
+        ``primitives`` and ``first``/``last``, the indices in ``path`` of the states where
+        the leg begins and ends.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from boss_tutorial.motion.lattice import FORWARD, REVERSE, LatticeGraph, car_lattice
+    >>> from boss_tutorial.world.costmap import CostMap
+    >>> g = LatticeGraph(car_lattice(0.5), CostMap(np.ones((20, 30)), resolution=0.5))
+    >>> path = [g.state(8, 10, 0, FORWARD), g.state(12, 10, 0, FORWARD),
+    ...         g.state(8, 10, 0, REVERSE)]
+    >>> [(leg["direction"], leg["length_m"], leg["first"], leg["last"])
+    ...  for leg in path_legs(g, path)]
+    [('forward', 2.0, 0, 1), ('reverse', 2.0, 1, 2)]
+    """
+    prims = graph.path_primitives(path)
+    legs = []
+    for i, p in enumerate(prims):
+        name = "forward" if p.direction == FORWARD else "reverse"
+        if legs and legs[-1]["direction"] == name:
+            leg = legs[-1]
+            leg["length_m"] += p.length_m
+            leg["primitives"] += 1
+            leg["last"] = i + 1
+        else:
+            legs.append({"direction": name, "length_m": p.length_m, "primitives": 1,
+                         "first": i, "last": i + 1})
+    for leg in legs:
+        leg["length_m"] = round(leg["length_m"], 2)
+    return legs
+
+
+def draw_lattice_legs(graph, path, ax=None, *, title=None, costmap=None):
+    """Draw a lattice path leg by leg: one colour per leg between direction switches
+    (solid forward, dashed reverse) and the car's footprint only where a leg ends, with
+    the leg's number inside it, towards the end the car moved to (start filled green,
+    goal filled purple).
+
+    Parameters
+    ----------
+    graph : LatticeGraph
+    path : list of state ids
+    title : str, optional
+    costmap : CostMap, optional
+        Map underneath (default the graph's obstacles if any, else its cost map).
+
+    Returns
+    -------
+    matplotlib Axes
+    """
+    ax = _new_axes(ax, figsize=(9, 4.5))
+    if costmap is None:
+        costmap = graph.obstacles if graph.obstacles is not None else graph.costmap
+    draw_costmap(costmap, ax, legend=False, colorbar=False)
+    fp = graph.lattice.footprint
+    colors = plt.get_cmap("tab10")
+    handles = []
+    legs = path_legs(graph, path)
+    for k, leg in enumerate(legs):
+        color = colors(k % 10)
+        poses = graph.path_poses(path[leg["first"]:leg["last"] + 1])
+        ls = "-" if leg["direction"] == "forward" else "--"
+        ax.plot(poses[:, 0], poses[:, 1], ls, color=color, lw=2.2)
+        x, y, th = graph.pose(path[leg["last"]])
+        corners = np.asarray(fp.polygon((x, y, th)))
+        ax.add_patch(PolygonPatch(corners, closed=True, facecolor="none", edgecolor=color,
+                                  lw=1.2))
+        # the number sits in the end footprint, towards the end the car was moving to
+        # (the ends of successive legs overlap at the middle, their noses and tails don't)
+        toward = 0.3 * fp.length * (1 if leg["direction"] == "forward" else -1)
+        mx, my = corners.mean(axis=0) + toward * np.array([math.cos(th), math.sin(th)])
+        ax.text(mx, my, str(k + 1), color=color, fontsize=9, fontweight="bold",
+                ha="center", va="center", zorder=5,
+                bbox=dict(boxstyle="circle,pad=0.15", fc="white", ec=color, lw=0.8))
+        handles.append(Line2D([], [], color=color, ls=ls, lw=2,
+                              label=f"{k + 1} {leg['direction']} {leg['length_m']:.1f} m"))
+    if path:
+        for s, color in ((path[0], "#27ae60"), (path[-1], "#8e44ad")):
+            ax.add_patch(PolygonPatch(fp.polygon(graph.pose(s)), closed=True,
+                                      facecolor=color, alpha=0.35, edgecolor=color))
+    handles += [PolygonPatch([[0, 0]], facecolor="#27ae60", alpha=0.35, label="start"),
+                PolygonPatch([[0, 0]], facecolor="#8e44ad", alpha=0.35, label="goal")]
+    ax.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, -0.16),
+              ncol=min(len(handles), 6), fontsize=8, frameon=False)
+    ax.set_aspect("equal")
+    if title:
+        ax.set_title(title)
+    return ax
+
+
+def draw_expansions(graph, states, ax=None, *, path=None, vmax=None, title=None,
+                    costmap=None):
+    """Where a search spent its expansions: per cell, how many lattice states (headings
+    x velocity classes) it expanded there, over the map, with the path on top.
+
+    Parameters
+    ----------
+    graph : LatticeGraph
+    states : iterable of state ids
+        E.g. ``trace.expansions()`` of an A* run.
+    path : list of state ids, optional
+    vmax : float, optional
+        Top of the colour scale (give the same to panels that are compared).
+    title : str, optional
+    costmap : CostMap, optional
+        Map underneath (default the graph's obstacles if any, else its cost map).
+
+    Returns
+    -------
+    matplotlib AxesImage
+        The count image (for a colour bar).
+    """
+    ax = _new_axes(ax, figsize=(6, 5))
+    if costmap is None:
+        costmap = graph.obstacles if graph.obstacles is not None else graph.costmap
+    draw_costmap(costmap, ax, legend=False, colorbar=False)
+    counts = np.zeros((graph.height, graph.width))
+    for s in states:
+        ix, iy = graph.coords[s][:2]
+        counts[iy, ix] += 1
+    x0, y0 = graph.origin
+    r = graph.resolution
+    im = ax.imshow(np.ma.masked_equal(counts, 0), origin="lower", cmap="viridis", vmin=1,
+                   vmax=vmax or max(counts.max(), 1),
+                   extent=(x0, x0 + graph.width * r, y0, y0 + graph.height * r),
+                   interpolation="nearest", alpha=0.85)
+    if path:
+        poses = graph.path_poses(path)
+        ax.plot(poses[:, 0], poses[:, 1], color="#d62728", lw=1.5)
+        ax.plot(*graph.pose(path[0])[:2], "o", color="#27ae60", ms=6)
+        ax.plot(*graph.pose(path[-1])[:2], "*", color="#8e44ad", ms=10)
+    ax.set_aspect("equal")
+    if title:
+        ax.set_title(title)
+    return im

@@ -23,6 +23,7 @@ from ..motion.onroad import (
     REJ_PROFILE,
     REJ_STATIC,
     REJ_TRAJGEN,
+    collision_window_s,
 )
 from ..motion.vehicle import VehicleParams
 from ..world.inflation import box_polygon
@@ -136,14 +137,18 @@ def draw_fan(ax, result, *, color_by: str = "score", rejected: bool = True, colo
 
 
 def draw_chosen(ax, result, *, every_s: float = 1.0, vehicle: VehicleParams | None = None):
-    """The chosen trajectory (bold) and Boss's predicted footprints every ``every_s`` s."""
+    """The chosen trajectory (bold) and Boss's predicted footprints every ``every_s`` s, up to
+    the longest collision window of the result's tracks (``T_safe``, or the horizon for an
+    oncoming car)."""
     c = result.chosen
+    t_end = max([collision_window_s(tr, result.lane, result.params)
+                 for tr, _ in result.predictions], default=result.params.T_safe_s)
     tr = c.trajectory
     ax.plot(tr.x_m, tr.y_m, color=CHOSEN_COLOR, lw=2.8, zorder=6, label=f"chosen: {c.label}")
     if c.poses is not None and c.t_s is not None:
         step = max(1, int(round(every_s / max(c.t_s[1] - c.t_s[0], 1e-9))))
         for k in range(step, len(c.t_s), step):
-            if c.t_s[k] > result.params.T_safe_s + 1e-9:
+            if c.t_s[k] > t_end + 1e-9:
                 break
             draw_footprint(ax, c.poses[k], vehicle, facecolor=CHOSEN_COLOR, alpha=0.12,
                            edgecolor=CHOSEN_COLOR, zorder=4)
@@ -164,8 +169,10 @@ def draw_onroad(result, costmap=None, ax=None, *, color_by: str = "score", lanes
     draw_road(ax, lanes, result.params.lane_width_m)
     if costmap is not None:
         draw_lethal(ax, costmap)
-    for track, pred in result.predictions:
-        keep = pred.t <= result.params.T_safe_s + 1e-9
+    windows = [collision_window_s(track, result.lane, result.params)
+               for track, _ in result.predictions]
+    for (track, pred), t_win in zip(result.predictions, windows):
+        keep = pred.t <= t_win + 1e-9
         sub = type(pred)(pred.track_id, pred.t[keep], pred.x[keep], pred.y[keep],
                          pred.theta[keep], pred.mode)
         draw_predictions(track, sub, ax, every=max(1, int(round(every_s / result.params.dt_s))),
@@ -178,9 +185,9 @@ def draw_onroad(result, costmap=None, ax=None, *, color_by: str = "score", lanes
                 PolygonPatch([[0, 0]], facecolor="#27ae60", alpha=0.6, label="Boss now")]
     if costmap is not None:
         handles.append(PolygonPatch([[0, 0]], facecolor="#1a1a1a", label="lethal cells"))
-    for track, _ in result.predictions:
+    for (track, _), t_win in zip(result.predictions, windows):
         handles.append(PolygonPatch([[0, 0]], facecolor="#8e44ad", alpha=0.5,
-                                    label=f"track {track.id!r}, predicted to T_safe"))
+                                    label=f"track {track.id!r}, predicted to {t_win:.0f} s"))
     below = offset_copy(ax.transAxes, ax.figure, y=-30, units="points")  # under the x label
     ax.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, 0.0),
               bbox_transform=below, ncol=4, fontsize=7, frameon=False)

@@ -12,11 +12,14 @@ never plans.
 from __future__ import annotations
 
 import math
+import re
+import textwrap
 
 import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.animation import FuncAnimation
 from matplotlib.patches import Polygon as PolygonPatch
+from matplotlib.transforms import offset_copy
 
 from ..behavior.executive import State
 from .onroad import draw_footprint, draw_road
@@ -65,7 +68,7 @@ def _connectors(run):
 
 
 def draw_cycle(run, k: int, ax=None, *, view_m: float = 60.0, fan: bool = True,
-               legend: bool = True):
+               legend: bool = True, events: bool = True):
     """Draw cycle ``k`` of ``run`` around Boss.
 
     Parameters
@@ -78,6 +81,11 @@ def draw_cycle(run, k: int, ax=None, *, view_m: float = 60.0, fan: bool = True,
         Side of the square view (m), Boss in its lower part.
     fan : bool
         Draw the on-road planner's candidates (thin) as well as the chosen one.
+    legend : bool
+        Draw the legend (upper right).
+    events : bool
+        Write the cycle's events (the last three) under the x-axis label, wrapped to the
+        width of the panel.
 
     Returns
     -------
@@ -133,9 +141,16 @@ def draw_cycle(run, k: int, ax=None, *, view_m: float = 60.0, fan: bool = True,
     ax.set_title(f"t = {r.time:.1f} s   {r.state}\n{a.goal.description}, cap "
                  f"{a.speed_cap:.1f} m/s, v = {r.ego[4]:.1f} m/s, motion {r.status}",
                  fontsize=9)
-    if r.events:
-        ax.text(0.01, 0.01, "\n".join(e[:70] for e in r.events[-3:]), transform=ax.transAxes,
-                fontsize=7, va="bottom", ha="left", zorder=10,
+    if events and r.events:
+        # the square view's side in inches (the panel shrinks to it: equal aspect)
+        box = ax.get_position()
+        fw, fh = ax.figure.get_size_inches()
+        side_in = min(box.width * fw, box.height * fh)
+        width = max(24, int(side_in * 72 / (0.6 * 7)) - 2)
+        text = "\n".join(textwrap.fill(e, width, subsequent_indent="  ")
+                         for e in r.events[-3:])
+        below = offset_copy(ax.transAxes, ax.figure, y=-38, units="points")
+        ax.text(0.0, 0.0, text, transform=below, fontsize=7, va="top", ha="left", zorder=10,
                 bbox=dict(facecolor="white", alpha=0.85, edgecolor="0.7"))
     if legend:
         handles, labels = ax.get_legend_handles_labels()
@@ -166,13 +181,37 @@ def draw_course(run, ax=None, *, title: str | None = None):
     return ax
 
 
+def _short_event(e: str) -> str:
+    """A short label for a mission or world-model event of the log."""
+    m = re.match(r"checkpoint (\d+) reached", e)
+    if m:
+        return f"checkpoint {m.group(1)}"
+    m = re.match(r"world model: obstacle \S+ blocks lane (\S+)", e)
+    if m:
+        return f"lane {m.group(1)} blocked"
+    return e.split(":")[0][:24]
+
+
 def draw_timeline(run, axes=None):
-    """Executive state (top) and speed with its cap (bottom) against time, events as
-    vertical lines."""
+    """Executive state (top) and speed with its cap (middle) against time, events as
+    vertical lines; when error recovery ran, its level (bottom, 0 = not recovering).
+
+    Parameters
+    ----------
+    run : StackRun
+    axes : sequence of 2 or 3 Axes, optional
+        With 2, the recovery panel is left out.
+
+    Returns
+    -------
+    the axes
+    """
+    recovering = any(r.action.recovery is not None for r in run.log)
     if axes is None:
-        _, axes = plt.subplots(2, 1, figsize=(9.5, 5.2), sharex=True,
-                               gridspec_kw={"height_ratios": [1.4, 1]})
-    ax0, ax1 = axes
+        n = 3 if recovering else 2
+        _, axes = plt.subplots(n, 1, figsize=(9.5, 5.2 + 1.6 * (n - 2)), sharex=True,
+                               gridspec_kw={"height_ratios": [1.4, 1, 0.8][:n]})
+    ax0, ax1 = axes[0], axes[1]
     t = np.array([r.time for r in run.log])
     used = [s for s in STATE_ORDER if any(r.state == s for r in run.log)]
     y = np.array([used.index(r.state) for r in run.log])
@@ -187,13 +226,35 @@ def draw_timeline(run, axes=None):
              lw=1, ls="--", label="executive's speed cap")
     ax1.set_xlabel("time [s]")
     ax1.set_ylabel("m/s")
+    if len(axes) > 2:
+        ax2 = axes[2]
+        # the level of the action being tried; a gap while the executive drives on
+        lv = np.array([r.action.recovery.level if r.action.recovery is not None else np.nan
+                       for r in run.log])
+        ax2.step(t, lv, where="post", color="#d62728", lw=1.2)
+        ax2.scatter(t, lv, s=8, color="#d62728", zorder=3)
+        top = int(np.nanmax(lv))
+        ax2.set_ylabel("recovery\nlevel")
+        ax2.set_yticks(range(1, top + 1))
+        ax2.tick_params(axis="y", labelsize=7)
+        ax2.set_ylim(0.5, top + 0.5)
+        ax2.grid(axis="y", lw=0.4, alpha=0.5)
+        ax2.set_xlabel("time [s]")
+        ax1.set_xlabel("")
+    labels: dict = {}                    # time -> labels of the events at that time
     for tt, e in run.events:
         if e.startswith(("checkpoint", "world model")):
             for a in axes:
                 a.axvline(tt, color="#8c564b", lw=0.8, ls=":")
-            ax1.text(tt, ax1.get_ylim()[1] * 0.98, e.split(":")[0][:22], rotation=90,
-                     fontsize=7, va="top", ha="right", color="#8c564b")
-    ax1.legend(fontsize=8, loc="lower right")
+            labels.setdefault(tt, []).append(_short_event(e))
+    mid = (t[0] + t[-1]) / 2
+    for tt, names in labels.items():
+        # rotated text: lines stand side by side; put them on the inner side of the line
+        ax1.text(tt, ax1.get_ylim()[1] * 0.97, "\n".join(dict.fromkeys(names)),
+                 rotation=90, fontsize=7, va="top", ha="left" if tt < mid else "right",
+                 color="#8c564b", bbox=dict(facecolor="white", alpha=0.7, edgecolor="none",
+                                            pad=0.5))
+    ax1.legend(fontsize=8, loc="best")
     ax0.figure.subplots_adjust(left=0.26)
     return axes
 
@@ -211,6 +272,7 @@ def animate_run(run, max_frames: int = 60, figsize=(6.0, 6.0), interval: int = 2
     def update(i):
         ax.clear()
         draw_cycle(run, int(i), ax, view_m=view_m, fan=False, legend=False)
+        fig.subplots_adjust(bottom=0.26)          # room for the events under the axes
         return []
 
     return FuncAnimation(fig, update, frames=frames, interval=interval, blit=False)

@@ -24,6 +24,7 @@ from matplotlib.animation import FuncAnimation
 from ..search.costs import COST_SCALE
 from ..search.trace import TraceReplay
 from .grid import draw_snapshot
+from .animate import make_animation
 
 KEY_EVENTS = ("solution", "open_rekey", "epsilon", "edge_change", "start_moved")
 
@@ -114,11 +115,7 @@ def animate_adstar(maps, trace, *, goal=None, start=None, max_frames: int = 60,
                       title=_title(snap, _describe(snap.last, grid)))
         return []
 
-    update(0)
-    fig.tight_layout()
-    anim = FuncAnimation(fig, update, frames=len(frames), interval=interval, blit=False)
-    plt.close(fig)
-    return anim
+    return make_animation(fig, update, len(frames), interval)
 
 
 def draw_solutions(maps, trace, *, goal=None, start=None, columns: int = 4,

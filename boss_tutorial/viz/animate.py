@@ -83,9 +83,17 @@ def animate_trace(grid, trace, *, start=None, goal=None, max_frames: int = 60,
                           layers=layers)
         return []
 
-    update(0)
+    return make_animation(fig, update, len(frames), interval)
+
+
+def make_animation(fig, update, n_frames: int, interval: int = 200, layout_frame: int = 0):
+    """``FuncAnimation`` calling ``update(k)`` for ``k < n_frames``, laid out once on
+    ``layout_frame`` and closed, so a notebook shows the animation and no stray static copy.
+    Every animation of the package ends with this.
+    """
+    update(layout_frame)
     fig.tight_layout()
-    anim = FuncAnimation(fig, update, frames=len(frames), interval=interval, blit=False)
+    anim = FuncAnimation(fig, update, frames=n_frames, interval=interval, blit=False)
     plt.close(fig)
     return anim
 

@@ -26,6 +26,7 @@ from matplotlib.patches import Patch
 from ..search.costs import COST_SCALE
 from ..search.trace import TraceReplay
 from .grid import COLORS, draw_grid
+from .animate import make_animation
 
 #: Colours of the episodes' expansions: none is the amber of dangerous cells, the green of
 #: OPEN or the magenta of INCONS.
@@ -206,11 +207,7 @@ def animate_ara(grid, trace, *, start=None, goal=None, max_frames: int = 60,
         draw_episodes(ax, grid, snap, replay, start=start, goal=goal, title=title)
         return []
 
-    update(len(frames) - 1)
-    fig.tight_layout()
-    anim = FuncAnimation(fig, update, frames=len(frames), interval=interval, blit=False)
-    plt.close(fig)
-    return anim
+    return make_animation(fig, update, len(frames), interval, layout_frame=len(frames) - 1)
 
 
 def plot_anytime(ax, result, *, optimal=None, scale: int = COST_SCALE, label=None):

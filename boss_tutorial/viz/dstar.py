@@ -22,6 +22,7 @@ from matplotlib.patches import Patch, Rectangle
 
 from ..search.trace import TraceReplay
 from .grid import COLORS, draw_grid, format_value
+from .animate import make_animation
 
 CONSISTENCY_COLORS = {
     "consistent": "#c7e9c0",
@@ -221,11 +222,7 @@ def animate_dstar(grids, trace, *, start=None, goal=None, max_frames: int = 60,
                          title=caption, expanded=expanded)
         return []
 
-    update(0)
-    fig.tight_layout()
-    anim = FuncAnimation(fig, update, frames=len(frames), interval=interval, blit=False)
-    plt.close(fig)
-    return anim
+    return make_animation(fig, update, len(frames), interval)
 
 
 # -- the robot in unknown terrain -----------------------------------------------------------
@@ -342,11 +339,7 @@ def animate_robot_run(true_grid, run, *, goal=None, max_frames: int = 60, figsiz
         draw_robot_step(ax, true_grid, run, int(frames[k]), goal=goal)
         return []
 
-    update(0)
-    fig.tight_layout()
-    anim = FuncAnimation(fig, update, frames=len(frames), interval=interval, blit=False)
-    plt.close(fig)
-    return anim
+    return make_animation(fig, update, len(frames), interval)
 
 
 def draw_replan_expansions(ax, runs: dict, *, title=None):

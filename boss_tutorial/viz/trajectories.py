@@ -15,6 +15,7 @@ from matplotlib.animation import FuncAnimation
 from matplotlib.patches import Polygon
 
 from ..motion.vehicle import VehicleParams
+from .animate import make_animation
 
 
 def draw_footprint(ax, pose, params: VehicleParams | None = None, **style):
@@ -100,11 +101,7 @@ def animate_shooting(result, *, figsize=(6.4, 4.0), interval: int = 900) -> Func
         ax.set_ylim(*ylim)
         return []
 
-    update(0)
-    fig.tight_layout()
-    anim = FuncAnimation(fig, update, frames=frames, interval=interval, blit=False)
-    plt.close(fig)
-    return anim
+    return make_animation(fig, update, frames, interval)
 
 
 def draw_curvature(ax, result_or_trajectory, *, knots=None, kappa_max: float | None = 0.19,

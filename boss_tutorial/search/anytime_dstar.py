@@ -66,6 +66,7 @@ from dataclasses import dataclass
 from fractions import Fraction
 
 from .astar import check_budget, validate_endpoints
+from .costs import NotANumberError, exact_fraction
 from .graph import EdgeChange, check_cost
 from .queue import PriorityQueue
 from .result import BUDGET_EXHAUSTED, NO_PATH, SOLVED, Iteration, PlanResult
@@ -73,26 +74,6 @@ from .greedy import best_successor, greedy_path
 
 INF = math.inf
 ON_SIGNIFICANT = ("raise_epsilon", "replan")
-
-
-def exact_fraction(value, name: str) -> Fraction:
-    """``value`` as an exact :class:`~fractions.Fraction`: the decimal it prints as.
-
-    Raises ``TypeError`` for a non-number and ``ValueError`` for NaN or infinity.
-
-    Examples
-    --------
-    >>> exact_fraction(2.5, "epsilon"), exact_fraction(1.1, "epsilon")
-    (Fraction(5, 2), Fraction(11, 10))
-    """
-    if isinstance(value, bool) or not isinstance(value, numbers.Real):
-        raise TypeError(f"{name} must be a number, got {value!r}")
-    if isinstance(value, (int, Fraction)):
-        return Fraction(value)
-    if not math.isfinite(value):
-        raise ValueError(f"{name} must be finite, got {value!r}")
-    # str() gives the shortest decimal that prints the float: 2.5 -> 5/2, 1.1 -> 11/10
-    return Fraction(str(float(value)))
 
 
 def check_epsilon(value, name: str = "epsilon") -> Fraction:
@@ -109,6 +90,8 @@ def check_epsilon(value, name: str = "epsilon") -> Fraction:
     """
     try:
         eps = exact_fraction(value, name)
+    except NotANumberError:
+        raise  # not a number at all: a TypeError, as it was
     except ValueError:
         raise ValueError(f"{name} must be a finite number >= 1, got {value!r}") from None
     if eps < 1:

@@ -61,38 +61,15 @@ Traces record the key as the number ``f`` (in cost units) for people to read.
 from __future__ import annotations
 
 import math
-import numbers
 import time
 from fractions import Fraction
 
 from .astar import check_budget, reconstruct_path, validate_endpoints
 from .queue import PriorityQueue
 from .result import BUDGET_EXHAUSTED, NO_PATH, SOLVED, Iteration, PlanResult
+from .costs import exact_fraction
 
 INF = math.inf
-
-
-def as_fraction(value, name: str) -> Fraction:
-    """``value`` as an exact fraction; ``ValueError`` naming ``name`` if it is not finite.
-
-    A float is read as the decimal it prints as (``0.1`` becomes ``1/10``, not the binary
-    double nearest to it), so a schedule ``3.0, 2.9, ...`` hits 1 exactly.
-
-    Examples
-    --------
-    >>> as_fraction(2.5, "epsilon"), as_fraction(0.1, "epsilon_step")
-    (Fraction(5, 2), Fraction(1, 10))
-    """
-    if isinstance(value, bool) or not isinstance(value, numbers.Real):
-        raise ValueError(f"{name} must be a real number, got {value!r}")
-    if isinstance(value, Fraction):
-        return value
-    value_f = float(value)
-    if not math.isfinite(value_f):
-        raise ValueError(f"{name} must be finite, got {value!r}")
-    if isinstance(value, numbers.Integral):
-        return Fraction(int(value))
-    return Fraction(repr(value_f))
 
 
 def path_cost(graph, path) -> float:
@@ -172,10 +149,10 @@ class ARAStar:
                  trace=None):
         # validate everything before touching any state
         validate_endpoints(graph, start, goal)
-        eps = as_fraction(epsilon, "epsilon")
+        eps = exact_fraction(epsilon, "epsilon")
         if eps < 1:
             raise ValueError(f"epsilon must be >= 1 (1 = optimal A*), got {epsilon!r}")
-        step = as_fraction(epsilon_step, "epsilon_step")
+        step = exact_fraction(epsilon_step, "epsilon_step")
         if step <= 0:
             raise ValueError(f"epsilon_step must be > 0, got {epsilon_step!r}")
         heuristic = heuristic if heuristic is not None else graph.heuristic

@@ -29,6 +29,8 @@ Examples
 from __future__ import annotations
 
 import math
+import numbers
+from fractions import Fraction
 
 #: Integer cost units per metre (per grid cell).
 COST_SCALE = 13860
@@ -97,3 +99,40 @@ def to_metres(cost: float) -> float:
     2.414213564213564
     """
     return cost / COST_SCALE
+
+
+class NotANumberError(TypeError, ValueError):
+    """A parameter that is not a real number (both a ``TypeError`` and a ``ValueError``)."""
+
+
+def exact_fraction(value, name: str) -> Fraction:
+    """``value`` as an exact :class:`~fractions.Fraction`: the decimal it prints as.
+
+    ARA* and AD* keep epsilon as a fraction p/q and order OPEN by integer keys scaled by q,
+    so keys stay exact. A float is read as the decimal it prints as (``0.1`` becomes
+    ``1/10``, not the binary double nearest to it), so a schedule ``3.0, 2.9, ...`` hits 1
+    exactly.
+
+    Raises
+    ------
+    NotANumberError
+        For a non-number (including booleans).
+    ValueError
+        For NaN or infinity.
+
+    Examples
+    --------
+    >>> exact_fraction(2.5, "epsilon"), exact_fraction(0.1, "epsilon_step")
+    (Fraction(5, 2), Fraction(1, 10))
+    """
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise NotANumberError(f"{name} must be a real number, got {value!r}")
+    if isinstance(value, Fraction):
+        return value
+    if isinstance(value, numbers.Integral):
+        return Fraction(int(value))
+    value_f = float(value)
+    if not math.isfinite(value_f):
+        raise ValueError(f"{name} must be finite, got {value!r}")
+    # repr() gives the shortest decimal that prints the float: 2.5 -> 5/2, 1.1 -> 11/10
+    return Fraction(repr(value_f))

@@ -79,11 +79,12 @@ def chromium(user_data_dir: str):
     return driver
 
 
-def wait_for(driver, script, timeout=20.0, every=0.1):
-    """Poll ``script`` (JavaScript returning a value) until it is truthy; return it."""
+def wait_for(driver, script, *args, timeout=20.0, every=0.1):
+    """Poll ``script`` (JavaScript returning a value, given ``args`` as ``arguments``)
+    until it is truthy; return it."""
     t_end = time.monotonic() + timeout
     while True:
-        value = driver.execute_script(script)
+        value = driver.execute_script(script, *args)
         if value or time.monotonic() > t_end:
             return value
         time.sleep(every)
@@ -231,11 +232,18 @@ def run_site(site: Path) -> int:
 
 
 def lab_run_all(driver, base: str, token: str, name: str) -> None:
-    driver.get(f"{base}/lab/tree/{name}?token={token}")
-    check(wait_for(driver, "return window.jupyterapp && document.querySelector("
+    # a workspace of its own, reset: JupyterLab would otherwise restore the last layout and
+    # open the previous notebook again while this one loads; the document then loads twice
+    # and every cell of the run comes back untrusted (its widgets shown as the static
+    # stand-in, as a reader without a kernel sees them)
+    driver.get(f"{base}/lab/workspaces/check-{Path(name).stem}/tree/{name}"
+               f"?reset&token={token}")
+    check(wait_for(driver, "const w = window.jupyterapp && jupyterapp.shell.currentWidget;"
+                   " return !!(w && w.context && w.context.path === arguments[0] &&"
+                   " w.context.isReady && document.querySelector("
                    "'.jp-Notebook .jp-Cell') !== null && "
                    "document.querySelector('.jp-Notebook-ExecutionIndicator, "
-                   ".jp-Toolbar-kernelStatus') !== null", timeout=90),
+                   ".jp-Toolbar-kernelStatus') !== null)", name, timeout=90),
           f"lab: {name} did not open")
     # wait for the kernel, then run all the cells
     wait_for(driver, "const w = jupyterapp.shell.currentWidget; return w && w.sessionContext "
@@ -254,6 +262,11 @@ def lab_run_all(driver, base: str, token: str, name: str) -> None:
         "[data-mime-type=\"application/vnd.jupyter.stderr\"]')).map(e => e.innerText)"
         ".filter(t => t.includes('Error') || t.includes('Traceback'))")
     check(not errors, f"lab: {name}: a cell raised: {errors[:1]}")
+    # a cell that ran is trusted, so its widget view (not the static stand-in) renders
+    untrusted = driver.execute_script(
+        "return jupyterapp.shell.currentWidget.content.widgets"
+        ".filter(c => c.model.type === 'code' && !c.model.trusted).length;")
+    check(untrusted == 0, f"lab: {name}: {untrusted} code cells are untrusted after the run")
 
 
 def output_image(driver, widget) -> str:
@@ -280,6 +293,21 @@ def lab_check_widget(driver, name: str) -> None:
                    " if (nb.scrollToItem) { nb.scrollToItem(k, 'center'); }"
                    " const p = nb.widgets[k].node.querySelector('.widget-play');"
                    " return p ? p.closest('.widget-vbox') : null;", timeout=120, every=0.5)
+    if not box:
+        # say what the cell shows instead: its outputs' mime types and their first text
+        seen = driver.execute_script(
+            "const nb = jupyterapp.shell.currentWidget.content;"
+            " const c = nb.widgets.find(c => c.model.type === 'code' &&"
+            "   c.model.sharedModel.getSource().includes('play='));"
+            " if (!c) return 'no cell';"
+            " const outs = Array.from(c.node.querySelectorAll('.jp-OutputArea-output'));"
+            " const model = c.model.outputs.toJSON().map(o => Object.keys(o.data || {}));"
+            " const all = nb.widgets.filter(w => w.model.type === 'code')"
+            "   .map(w => w.model.trusted ? '1' : '0').join('');"
+            " return JSON.stringify({trusted: c.model.trusted, all: all, model: model,"
+            "   shown: outs.map(o => [o.getAttribute('data-mime-type'),"
+            "                         o.innerText.slice(0, 80)])});")
+        print(f"lab: {name}: the stepper cell shows {seen}", file=sys.stderr)
     check(box, f"lab: {name}: no stepper widget rendered")
     scroll_to(driver, box)
     t_end = time.monotonic() + 30

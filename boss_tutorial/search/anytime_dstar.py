@@ -263,6 +263,7 @@ class AnytimeDStar:
         self.INCONS: set = set()
         self.path: list = []
         self.set_epsilon(self.epsilon0)
+        self.prepare_heuristic()
         key = self.key(self.goal)
         self.OPEN.push(self.goal, key)
         # bookkeeping of the main loop (see plan())
@@ -279,6 +280,14 @@ class AnytimeDStar:
     def h(self, s) -> int:
         """h(s_start, s): the heuristic from the robot to ``s`` (a backward search)."""
         return self.graph.heuristic(self.start, s)
+
+    def prepare_heuristic(self) -> None:
+        """Tell a graph that keeps per-state heuristic tables (the lattice's
+        ``heuristic_from``) that s_start is the fixed end, so that it builds them now,
+        outside the search, and not for the goal (A*'s end). Other graphs need nothing."""
+        heuristic_from = getattr(self.graph, "heuristic_from", None)
+        if heuristic_from is not None:
+            heuristic_from(self.start)
 
     def key(self, s) -> tuple:
         """key(s), scaled by ``eps_den``: exact integers, ordered like the paper's keys.
@@ -470,6 +479,7 @@ class AnytimeDStar:
             return
         self.start = s
         self._pending = True
+        self.prepare_heuristic()
         if self.trace is not None:
             self.trace.record("start_moved", s)
 

@@ -12,11 +12,13 @@ included: SBPL's rule that keeps the 2-D heuristic consistent), infinite if one 
 lethal or a footprint cell is an obstacle, ``penalty`` the lattice's switch penalty when
 the motion's direction differs from the state's.
 
-Speed: edge costs are computed in bulk with numpy, for every primitive over a block of
-``TILE_ROWS`` map rows at a time, when the search first enters the block (a primitive's
-footprint is checked with one subtraction of prefix counts per row of its swept cells);
-each state's successor and predecessor lists are built once from them and kept until the
-map changes.
+Speed: edge costs are computed in bulk with numpy, for the primitives of one heading over
+a block of ``TILE_ROWS`` map rows at a time, when the search first needs that heading in
+that block (a primitive's footprint is checked with one subtraction of prefix counts per
+row of its swept cells); each state's successor and predecessor lists are built once from
+them and kept until the map changes. The heuristic's tables are built per fixed end
+(:meth:`LatticeGraph.heuristic_to` for A*'s goal, :meth:`LatticeGraph.heuristic_from` for
+AD*'s start) before the search, and each value is kept.
 """
 
 from __future__ import annotations
@@ -177,26 +179,31 @@ class LatticeGraph:
         self._tiles_in: dict = {}
         self._succ: dict = {}
         self._pred: dict = {}
+        # h_2D depends on the map: its searches and every kept value go; the fixed ends
+        # (_h_ref) and the h_FS grids (free space: no map) stay
         self._h2d: dict = {}
-        self._h_ref = (None, None)
         self._h_to: dict = {}
         self._h_from: dict = {}
-        self._fs_grids: dict = {}
+        if not hasattr(self, "_fs_grids"):
+            self._h_ref = (None, None)
+            self._fs_grids: dict = {}
 
     # -- edge costs in bulk ----------------------------------------------------------------
-    def _tile(self, iy: int, inward: bool = False):
-        """The cost table of the block of ``TILE_ROWS`` map rows holding row ``iy``, built
-        on first use: ``(lo, table)``, ``table[k][b - lo]`` the map costs (-1 for none)
-        of heading ``k``'s primitives from flat cell ``b`` or, ``inward``, of the
-        primitives that end in ``b`` with heading ``k``."""
+    def _tile(self, iy: int, k: int, inward: bool = False):
+        """The cost table of heading ``k`` over the block of ``TILE_ROWS`` map rows
+        holding row ``iy``, built on first use: ``(lo, table)``, ``table[b - lo]`` the map
+        costs (-1 for none) of heading ``k``'s primitives from flat cell ``b`` or,
+        ``inward``, of the primitives that end in ``b`` with heading ``k``. (Per heading:
+        a backward search reads few successor lists, and a search that stays in a few
+        headings of a block pays only for those.)"""
         t = iy // TILE_ROWS
         tiles = self._tiles_in if inward else self._tiles
-        tile = tiles.get(t)
+        tile = tiles.get((t, k))
         if tile is None:
             y0, y1 = t * TILE_ROWS, min(self.height, (t + 1) * TILE_ROWS)
             lo, n = (y0 + self.pad) * self.pw, (y1 - y0) * self.pw
-            tile = tiles[t] = (lo, [self._costs(lo, n, spec)
-                                    for spec in (self._in if inward else self._out)])
+            tile = tiles[(t, k)] = (lo, self._costs(lo, n, (self._in if inward else
+                                                            self._out)[k]))
         return tile
 
     def _costs(self, lo: int, n: int, specs) -> np.ndarray:
@@ -327,11 +334,11 @@ class LatticeGraph:
         if iv != STOPPED:
             rest, ith = divmod(s // 3, self.lattice.num_headings)
             iy, ix = divmod(rest, self.width)
-            lo, costs = self._tiles.get(iy // TILE_ROWS) or self._tile(iy)
+            lo, costs = self._tiles.get((iy // TILE_ROWS, ith)) or self._tile(iy, ith)
             penalty = self.lattice.switch_penalty
             base = s - iv
             cell = (iy + self.pad) * self.pw + ix + self.pad - lo
-            for (offset, d), c in zip(self._out_moves[ith], costs[ith][cell].tolist()):
+            for (offset, d), c in zip(self._out_moves[ith], costs[cell].tolist()):
                 if c < 0:     # no edge: a lethal cell, an obstacle or the map's edge
                     continue
                 if d != iv:
@@ -351,11 +358,12 @@ class LatticeGraph:
         rest, qth = divmod(s // 3, self.lattice.num_headings)
         qy, qx = divmod(rest, self.width)
         penalty = self.lattice.switch_penalty
-        lo, costs = self._tiles_in.get(qy // TILE_ROWS) or self._tile(qy, inward=True)
+        lo, costs = (self._tiles_in.get((qy // TILE_ROWS, qth))
+                     or self._tile(qy, qth, inward=True))
         base = s - qv
         out = []
         cell = (qy + self.pad) * self.pw + qx + self.pad - lo
-        for (offset, d), c in zip(self._in_moves[qth], costs[qth][cell].tolist()):
+        for (offset, d), c in zip(self._in_moves[qth], costs[cell].tolist()):
             if c < 0 or (qv != STOPPED and d != qv):
                 continue
             out.append((base - offset + FORWARD, c + (penalty if d != FORWARD else 0)))
@@ -468,12 +476,68 @@ class LatticeGraph:
                 self.lattice, self.coords[ref], towards, self.width, self.height)
         return grid
 
+    def heuristic_to(self, goal: int):
+        """h(s, goal) as a function of one state: A*'s use (see
+        :func:`~boss_tutorial.search.astar.heuristic_towards`).
+
+        The goal becomes the fixed end: its h_FS grid is built here, before the search
+        (a few milliseconds of numpy); h_2D's grid Dijkstra from the goal's cell runs
+        lazily, only as far out as the search reads. Values are kept.
+
+        Examples
+        --------
+        >>> from boss_tutorial.motion.lattice import car_lattice
+        >>> from boss_tutorial.world.inflation import Footprint
+        >>> lat = car_lattice(1.0, footprint=Footprint(2.0, 1.0, 0.5, "rear_axle"),
+        ...                   hfs_cap_s=8.0)
+        >>> graph = LatticeGraph(lat, CostMap(np.ones((8, 12))))
+        >>> s, g = graph.state(2, 4, 0, FORWARD), graph.state(8, 4, 0, STOPPED)
+        >>> h = graph.heuristic_to(g)
+        >>> h(s) == graph.heuristic(s, g) == 41580, h(g)
+        (True, 0)
+        """
+        return self._fixed_end(goal, towards=True)
+
+    def heuristic_from(self, start: int):
+        """h(start, s) as a function of one state: AD*'s use (it searches from the goal,
+        its keys need the heuristic from the robot, s_start, to each state).
+
+        The mirror of :meth:`heuristic_to`: the start's h_FS grid is built here, h_2D
+        runs from the start's cell. :class:`~boss_tutorial.search.AnytimeDStar` calls it
+        when it starts and whenever the start moves, so its searches read kept values.
+        """
+        return self._fixed_end(start, towards=False)
+
+    def _fixed_end(self, ref: int, towards: bool):
+        if isinstance(ref, bool) or not isinstance(ref, (int, np.integer)) \
+                or not 0 <= ref < len(self.coords):
+            raise ValueError(f"{'goal' if towards else 'start'} {ref!r} is not a state id "
+                             f"of this lattice graph")
+        ref_a, ref_b = self._h_ref
+        if towards and ref_b != ref:
+            self._h_ref, self._h_to = (ref_a, ref), {}
+        elif not towards and ref_a != ref:
+            self._h_ref, self._h_from = (ref, ref_b), {}
+        if self._heuristic_mode in ("max", "fs"):
+            self._fs_grid(ref, towards)          # the one-time table, built now
+        memo, compute = (self._h_to, self._h) if towards else (self._h_from, self._h)
+
+        def h(s):
+            v = memo.get(s)
+            if v is None:
+                v = memo[s] = 0 if s == ref else (
+                    compute(s, ref, ref) if towards else compute(ref, s, ref))
+            return v
+        return h
+
     def heuristic(self, a: int, b: int):
         """h(a, b): the chosen heuristic, a consistent lower bound of the cost a -> b.
 
-        Each value is computed once per reference state and kept: A* asks for h(s, goal),
-        AD* for h(start, s), so one end stays fixed while the other varies (and h_2D's
-        grid Dijkstra runs from the fixed end's cell).
+        Each value is computed once per fixed end and kept: A* asks for h(s, goal), AD*
+        for h(start, s), so one end stays fixed while the other varies (and h_2D's grid
+        Dijkstra runs from the fixed end's cell). :meth:`heuristic_to` and
+        :meth:`heuristic_from` name the fixed end; a pair with neither end fixed takes
+        ``b`` as the fixed end.
         """
         if a == b:
             return 0
@@ -590,8 +654,8 @@ class LatticeGraph:
         near = self.pad + 1
         def far(t):
             return (t + 1) * TILE_ROWS + near <= cy.min() or t * TILE_ROWS - near > cy.max()
-        self._tiles = {t: tile for t, tile in tiles.items() if far(t)}
-        self._tiles_in = {t: tile for t, tile in tiles_in.items() if far(t)}
+        self._tiles = {tk: tile for tk, tile in tiles.items() if far(tk[0])}
+        self._tiles_in = {tk: tile for tk, tile in tiles_in.items() if far(tk[0])}
         for ch in changes:
             succ.pop(ch.u, None)
             pred.pop(ch.v, None)

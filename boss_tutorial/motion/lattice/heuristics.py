@@ -191,15 +191,30 @@ def free_space_costs(lattice, heading: int, direction: int) -> dict:
 
 
 def table_arrays(lattice, heading, direction):
-    """The h_FS table of ``(heading, direction)`` as arrays dx, dy, j, iv, cost (kept)."""
+    """The h_FS table of ``(heading, direction)`` as arrays dx, dy, j, iv, cost (kept),
+    sorted by end heading ``j`` and velocity class ``iv`` (see :func:`table_rows`)."""
     cache = lattice.__dict__.setdefault("_hfs_arrays", {})
     key = (heading, direction)
     if key not in cache:
         table = lattice.hfs_table(heading, direction)
         keys = np.array(list(table), dtype=np.int64).reshape(-1, 4)
-        cache[key] = (keys[:, 0], keys[:, 1], keys[:, 2], keys[:, 3],
-                      np.fromiter(table.values(), dtype=np.int64, count=len(table)))
-    return cache[key]
+        cost = np.fromiter(table.values(), dtype=np.int64, count=len(table))
+        order = np.lexsort((keys[:, 3], keys[:, 2]))   # by j, then iv
+        keys, cost = keys[order], cost[order]
+        # where each (j, iv) group begins: table_rows() slices instead of masking
+        group = keys[:, 2] * 3 + keys[:, 3]
+        bounds = np.searchsorted(group, np.arange(3 * lattice.num_headings + 1))
+        cache[key] = ((keys[:, 0], keys[:, 1], keys[:, 2], keys[:, 3], cost), bounds)
+    return cache[key][0]
+
+
+def table_rows(lattice, heading, direction, j, iv):
+    """The entries of :func:`table_arrays` that end in heading ``j``, class ``iv``:
+    arrays dx, dy, cost (a slice of the sorted table, no copy)."""
+    table_arrays(lattice, heading, direction)
+    (dx, dy, _, _, cost), bounds = lattice._hfs_arrays[(heading, direction)]
+    a, b = bounds[j * 3 + iv], bounds[j * 3 + iv + 1]
+    return dx[a:b], dy[a:b], cost[a:b]
 
 
 def _turn(dx, dy, t):
@@ -222,15 +237,16 @@ def free_space_grid(lattice, ref: tuple, towards: bool, width: int, height: int)
     turns = range(n // sym) if sym else [0]
     classes = range(sym) if sym else range(n)
     if towards:
+        # every start heading k + t * sym, read from the table of class k turned t times:
+        # the entries that end in the reference's heading (turned back) and class
         for k in classes:
             for t in turns:
                 for iv in (0, 1):
-                    dx, dy, j, v, c = table_arrays(lattice, k, iv)
-                    keep = ((j + t * (sym or 0)) % n == rth) & (v == rv)
-                    tx, ty = _turn(dx[keep], dy[keep], t)
+                    dx, dy, c = table_rows(lattice, k, iv, (rth - t * (sym or 0)) % n, rv)
+                    tx, ty = _turn(dx, dy, t)
                     ax, ay = rx - tx, ry - ty
                     inside = (ax >= 0) & (ax < width) & (ay >= 0) & (ay < height)
-                    out[ay[inside], ax[inside], (k + t * (sym or 0)) % n, iv] = c[keep][inside]
+                    out[ay[inside], ax[inside], (k + t * (sym or 0)) % n, iv] = c[inside]
     elif rv != STOPPED:
         k, t = lattice.canonical(rth)
         dx, dy, j, v, c = table_arrays(lattice, k, rv)

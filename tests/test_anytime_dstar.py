@@ -494,3 +494,89 @@ def test_movingai_arena_lengths():
     for p in problems[::16]:
         r = AnytimeDStar(grid, grid.state(*p.start), grid.state(*p.goal), epsilon=2.5).plan()
         assert abs(grid.path_length(r.path) - p.optimal_length) <= p.tolerance, p.line
+
+
+# -- the incremental rhs (issue 15): rhs(s) is the one-step look-ahead after every call --------
+def check_rhs_is_the_minimum(planner, where):
+    """rhs(s) == min over successors s' of c(s, s') + g(s') for every state the search
+    touched (an entry in g or rhs), and rhs(s_goal) == 0: the paper's definition,
+    recomputed here from the graph's current edges."""
+    graph, g, rhs = planner.graph, planner.g, planner.rhs
+    assert rhs.get(planner.goal) == 0, where
+    for s in set(g) | set(rhs):
+        if s == planner.goal:
+            continue
+        best = min((c + g.get(s2, INF) for s2, c in graph.successors(s)), default=INF)
+        assert rhs.get(s, INF) == best, (where, s, rhs.get(s, INF), best)
+
+
+RHS_OPERATION = st.one_of(
+    st.tuples(st.just("plan"), st.integers(0, 8)),       # 0: no budget, else max_expansions
+    st.tuples(st.just("change"), st.integers(0, 10**6)),
+    st.tuples(st.just("move"), st.integers(0, 10**6)),
+)
+
+
+@settings(max_examples=120, deadline=None, derandomize=True)
+@given(seed=st.integers(0, 10**6), h=st.integers(2, 10), w=st.integers(2, 10),
+       eps=st.sampled_from(EPSILONS), mode=st.sampled_from(["raise_epsilon", "replan"]),
+       ops=st.lists(RHS_OPERATION, max_size=10))
+def test_incremental_rhs_is_the_minimum_over_successors(seed, h, w, eps, mode, ops):
+    """rhs is lowered as min(rhs, c + g) when g falls or an edge gets cheaper, and
+    recomputed over the successors only when g rises or an edge it came through gets
+    dearer; after any sequence of (budgeted) searches, edge changes and start moves it
+    must equal the minimum over successors everywhere the search has been."""
+    rng, grid, s, g = random_problem(seed, h, w)
+    planner = AnytimeDStar(grid, s, g, epsilon=eps, epsilon_step=0.5, on_significant=mode)
+    check_rhs_is_the_minimum(planner, "initialize")
+    for i, (op, a) in enumerate(ops):
+        where = f"step {i}: {op} {a}"
+        if op == "plan":
+            planner.plan(max_expansions=a or None)
+        elif op == "change":
+            planner.update_edges(random_change(np.random.default_rng(a), grid,
+                                               {planner.start, g}))
+        else:
+            free = [c for c in range(grid.num_states) if not grid.is_lethal(c)]
+            planner.move_start(free[a % len(free)])
+        check_rhs_is_the_minimum(planner, where)
+    r = planner.plan()
+    check_rhs_is_the_minimum(planner, "last plan")
+    check_result(planner, r, optimal(grid, planner.start, g))
+
+
+class ScanCounter:
+    """A graph that counts successors() calls (rhs rescans) and passes the rest on."""
+
+    def __init__(self, graph):
+        self.graph, self.scans = graph, 0
+
+    def __getattr__(self, name):
+        return getattr(self.graph, name)
+
+    def successors(self, s):
+        self.scans += 1
+        return self.graph.successors(s)
+
+
+def test_cheaper_edges_and_dearer_unused_edges_rescan_nothing():
+    """Issue 15: update_edges ran UpdateState(u) with a full rescan for every changed
+    edge. A cheaper edge only offers a new minimum (rhs = min(rhs, c + g)); a dearer edge
+    that rhs(u) did not come through changes nothing."""
+    graph = ExplicitGraph([("S", "A", 5), ("A", "G", 5), ("S", "B", 4), ("B", "A", 1),
+                           ("B", "G", 9), ("S", "C", 1), ("C", "G", 20)])
+    counted = ScanCounter(graph)
+    planner = AnytimeDStar(counted, "S", "G", epsilon=1.0)
+    assert planner.plan().cost == 10
+    counted.scans = 0
+    planner.update_edges(graph.set_cost("C", "G", 3))   # cheaper: S -> C -> G costs 4
+    planner.update_edges(graph.set_cost("B", "G", 30))  # dearer, but rhs(B) = 1 + g(A)
+    assert counted.scans == 0
+    assert planner.rhs["C"] == 3 and planner.rhs["B"] == 6
+    r = planner.plan()
+    assert r.path == ["S", "C", "G"] and r.cost == 4
+    counted.scans = 0
+    planner.update_edges(graph.set_cost("C", "G", 50))  # dearer, and rhs(C) came through it
+    assert counted.scans == 1 and planner.rhs["C"] == 50
+    assert planner.plan().cost == 10
+    check_rhs_is_the_minimum(planner, "after the repairs")

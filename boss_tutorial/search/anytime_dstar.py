@@ -492,8 +492,12 @@ class AnytimeDStar:
         """Tell AD* that edge costs changed (the graph already has the new costs).
 
         For every changed directed edge (u, v), UpdateState(u): the source's rhs is what
-        depends on c(u, v) (design choices §6.5, point 9). Then the
-        significant-change rule: if it fires, epsilon goes back to its initial value
+        depends on c(u, v) (design choices §6.5, point 9). As in D* Lite's optimised
+        version, rhs(u) is updated incrementally: an edge that got cheaper gives
+        ``rhs(u) = min(rhs(u), c_new + g(v))``, no rescan; one that got dearer needs the
+        minimum over u's successors only if rhs(u) came through it
+        (``rhs(u) == c_old + g(v)``); a u whose rhs does not change needs nothing. Then
+        the significant-change rule: if it fires, epsilon goes back to its initial value
         (``on_significant="raise_epsilon"``) or the search restarts from scratch
         (``"replan"``); otherwise the next episode lowers epsilon as usual.
 
@@ -524,11 +528,20 @@ class AnytimeDStar:
         if significant and self.on_significant == "replan":
             self._restart()
             return
-        done = set()
-        for u, _, _, _ in changed:
-            if u not in done:
-                done.add(u)
-                self.update_state(u)
+        g, rhs = self.g, self.rhs
+        for u, v, old, new in changed:
+            if u == self.goal:
+                continue                       # rhs(s_goal) = 0 whatever its edges cost
+            rhs_u = rhs.get(u, INF)
+            if new < old:                      # cheaper: a new candidate for the minimum
+                value = new + g.get(v, INF)
+                if value < rhs_u:
+                    rhs[u] = value
+                    if recording:
+                        self.trace.record("set_rhs", u, value=value)
+                    self.update_state(u, rhs_is_current=True)
+            elif rhs_u != INF and rhs_u == old + g.get(v, INF):
+                self.update_state(u)           # dearer, and rhs(u) came through it
         self._pending = True
         if significant:
             if self.epsilon0 > Fraction(self.eps_num, self.eps_den):

@@ -601,3 +601,134 @@ def test_update_map_reports_every_changed_edge_a_planner_has_seen():
     assert all(old != new for old, new in reported.values())
     repaired = (plan.planner.update_edges(changes), plan.planner.plan())[1]
     assert repaired.cost == astar(fresh, plan.start, plan.goal).cost
+    # AD*'s values after the repair: rhs is the one-step look-ahead everywhere it searched
+    p = plan.planner
+    for s in set(p.g) | set(p.rhs):
+        if s != p.goal:
+            best = min((c + p.g.get(s2, math.inf) for s2, c in graph.successors(s)),
+                       default=math.inf)
+            assert p.rhs.get(s, math.inf) == best, s
+
+
+# -- the heuristic's one-time tables (issue 15) -------------------------------------------------
+def counting_free_space_grid(monkeypatch):
+    """Count the h_FS grids the graph builds: a list of (reference, towards)."""
+    from boss_tutorial.motion.lattice import graph as graph_module
+
+    built, real = [], graph_module.free_space_grid
+
+    def counted(lattice, ref, towards, width, height):
+        built.append((tuple(ref), towards))
+        return real(lattice, ref, towards, width, height)
+
+    monkeypatch.setattr(graph_module, "free_space_grid", counted)
+    return built
+
+
+def test_each_planner_builds_only_its_own_fixed_ends_table(small_lattice, monkeypatch):
+    """AD* asks for h(s_start, s) and A* for h(s, s_goal). AD*'s first key, h(start, goal),
+    used to make the goal the fixed end: it built A*'s h_FS grid towards the goal (the
+    dearer one, 25 ms on notebook 11's lot) and then the start's it really reads."""
+    built = counting_free_space_grid(monkeypatch)
+    graph = LatticeGraph(small_lattice, random_map(3, w=14, h=10))
+    rng = np.random.default_rng(3)
+    start, goal = free_state(graph, rng), free_state(graph, rng, STOPPED)
+    planner = AnytimeDStar(graph, start, goal, epsilon=2.0)
+    planner.plan()
+    assert built == [(graph.coords[start], False)]
+    moved = free_state(graph, rng)
+    planner.move_start(moved)         # the new start's table, built when the robot moves
+    planner.plan()
+    assert built == [(graph.coords[start], False), (graph.coords[moved], False)]
+    built.clear()
+    astar(graph, start, goal)
+    assert built == [(graph.coords[goal], True)]
+
+
+@settings(max_examples=25, deadline=None, derandomize=True)
+@given(seed=st.integers(0, 10**6), towards=st.booleans())
+def test_free_space_grid_equals_the_table_lookup(small_lattice, seed, towards):
+    """The whole-map h_FS grid (numpy, sliced by end heading) against Lattice.h_fs (one
+    dictionary lookup per state) for every state of a small map."""
+    from boss_tutorial.motion.lattice.heuristics import free_space_grid
+
+    lat = small_lattice
+    rng = np.random.default_rng(seed)
+    w, h = 9, 7
+    ref = (int(rng.integers(w)), int(rng.integers(h)), int(rng.integers(16)),
+           int(rng.integers(3)))
+    grid = free_space_grid(lat, ref, towards, w, h).reshape(h, w, 16, 3)
+    for iy in range(h):
+        for ix in range(w):
+            for ith in range(16):
+                for iv in range(3):
+                    s = (ix, iy, ith, iv)
+                    expected = lat.h_fs(s, ref) if towards else lat.h_fs(ref, s)
+                    assert grid[iy, ix, ith, iv] == expected, (s, ref, towards)
+
+
+@settings(max_examples=30, deadline=None, derandomize=True)
+@given(seed=st.integers(0, 10**6), mode=st.sampled_from(["max", "2d", "fs"]),
+       calls=st.lists(st.tuples(st.sampled_from(["to", "from", "pair", "rpair", "map"]),
+                                st.integers(0, 5), st.integers(0, 11)),
+                      min_size=1, max_size=30))
+def test_kept_heuristic_values_do_not_depend_on_the_order_of_questions(small_lattice, seed,
+                                                                       mode, calls):
+    """heuristic_to, heuristic_from and heuristic(a, b) keep values per fixed end; asked in
+    any order and orientation, and after the map changes, they return h(a, b) =
+    max(h_2D, h_FS) (or one of them), computed afresh from a new graph's h_2d and h_fs."""
+    cm = random_map(seed % 50, w=12, h=9)
+    graph = LatticeGraph(small_lattice, cm, heuristic=mode)
+    oracle = LatticeGraph(small_lattice, cm, heuristic=mode)
+    rng = np.random.default_rng(seed)
+    ends = [free_state(graph, rng, iv) for iv in (FORWARD, STOPPED, REVERSE, FORWARD,
+                                                  STOPPED, REVERSE)]
+    others = ends + [free_state(graph, rng, iv) for iv in (FORWARD, STOPPED, REVERSE)] + [
+        int(rng.integers(len(graph.coords))) for _ in range(3)]  # a few in collision too
+
+    def expected(a, b):
+        if a == b:
+            return 0
+        h2, hf = oracle.h_2d(a, b), oracle.h_fs(a, b)
+        return {"max": max(h2, hf), "2d": h2, "fs": hf}[mode]
+
+    asked = []
+    for how, i, j in calls:
+        ref, other = ends[i], others[j]
+        if how == "map":   # a dangerous band across the map: h_2D changes, h_FS does not
+            cost = cm.cost.copy()
+            cost[:, (i + j) % 12][np.isfinite(cost[:, (i + j) % 12])] = 4.0
+            cm = CostMap(cost, resolution=1.0)
+            graph.update_map(cm)
+            oracle = LatticeGraph(small_lattice, cm, heuristic=mode)
+            for a, b in asked:          # what was asked before must not be answered stale
+                assert graph.heuristic(a, b) == expected(a, b), ("after update_map", a, b)
+            continue
+        asked.append((other, ref) if how in ("to", "pair") else (ref, other))
+        if how == "to":
+            assert graph.heuristic_to(ref)(other) == expected(other, ref)
+        elif how == "from":
+            assert graph.heuristic_from(ref)(other) == expected(ref, other)
+        elif how == "pair":
+            assert graph.heuristic(other, ref) == expected(other, ref)
+        else:
+            assert graph.heuristic(ref, other) == expected(ref, other)
+
+
+@pytest.mark.parametrize("mode", ["max", "2d"])
+def test_update_map_forgets_kept_heuristic_values(small_lattice, mode):
+    """h_2D reads the map: after update_map every kept value is recomputed (a dangerous
+    band across a free map makes the way from one side to the other dearer)."""
+    graph = LatticeGraph(small_lattice, CostMap(np.ones((9, 14)), resolution=1.0),
+                         heuristic=mode)
+    a, b = graph.state(1, 4, 0, FORWARD), graph.state(12, 4, 0, STOPPED)
+    h_from, h_to = graph.heuristic_from(a), graph.heuristic_to(b)
+    before = (graph.heuristic(a, b), h_from(b), h_to(a))
+    cost = np.ones((9, 14))
+    cost[:, 6:8] = 6.0
+    graph.update_map(CostMap(cost, resolution=1.0))
+    fresh = LatticeGraph(small_lattice, CostMap(cost, resolution=1.0), heuristic=mode)
+    after = fresh.heuristic(a, b)
+    assert after > before[0]
+    assert graph.heuristic(a, b) == graph.heuristic_from(a)(b) == after
+    assert graph.heuristic_to(b)(a) == after

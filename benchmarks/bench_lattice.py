@@ -1,21 +1,40 @@
 """Lattice planning speed: A* and AD* on notebook 11's problems beside a flat-array peer.
 
-For each problem the script builds the lattice graph (timing the one-time tables apart:
-the h_FS tables of the lattice, the graph), then runs, in the same process:
+The problems are notebook 11's parking lot (two rows of parked cars, one free spot): the
+car parks nose in and backs in, and AD* repairs its nose-in plan after a blocker appears
+(``repair``); then SBPL's ``nav3d_env1`` with the PR2's primitives. On each, in the same
+process:
 
-* ``A*``: :func:`boss_tutorial.search.astar` on a fresh :class:`LatticeGraph`;
-* ``AD* eps=1`` and ``AD* eps=3``: :class:`boss_tutorial.search.AnytimeDStar` (backwards
-  from the goal, the way :func:`plan_parking` runs it) on fresh graphs;
-* ``peer A*``: a plain A* written below over flat arrays (state ids computed from the
-  coordinates, g in a list, CLOSED in a bytearray, every primitive's cost over the whole
-  map precomputed with numpy, the heuristic read from a table filled before the search
-  with the library's values), over the same primitives.
+* ``A*``: :func:`boss_tutorial.search.astar`;
+* ``AD* eps=1`` and ``AD* eps=3``: :class:`boss_tutorial.search.AnytimeDStar`, backwards
+  from the goal, the way :func:`plan_parking` runs it;
+* the peer: a plain A* written below over flat arrays (state ids from the coordinates, g
+  in a list, CLOSED in a bytearray, every primitive's cost over the whole map computed
+  with numpy and every heuristic value filled in before its timed search), over the same
+  primitives.
 
-It prints one table (problem, planner, expansions, time, expansions per second, and the
-ratio of each planner's rate to the peer's), checks that every planner found the peer's
-cost, and with ``--profile`` prints the top cProfile entries of the A* and AD* runs.
+Each planner runs twice: on a **new graph** (``first``: the edge costs, the successor
+lists and the heuristic values are built during the search; the heuristic's one-time
+table for the fixed end, the h_FS grid, is built before it, as ``AnytimeDStar`` and
+``LatticeGraph.heuristic_to`` do) and again on the **same graph** (``kept``: costs,
+lists and values are there, which is what the peer's timed run has too). One table gives
+both rates beside the peer's, with the ratios; a second says where the first search's
+time goes:
 
-Run: ``PYTHONPATH=. python benchmarks/bench_lattice.py [--profile] [--rounds N]``.
+* edge costs: the numpy tables of primitive costs, per block of rows and heading (the
+  footprint's collision check is the given share of it, measured by pricing the same
+  blocks without it);
+* successor lists: the per-state lists built from those tables;
+* heuristic: h_2D's lazy grid Dijkstra and the h_FS reads, once per state;
+* heap: the run's pushes and pops replayed alone on a fresh heap;
+* planner: the rest (the search loop, g / rhs / key bookkeeping).
+
+The parts are timed with thin wrappers in a second first-run (the wrappers cost about a
+microsecond a call, so the parts are slight over-estimates); the shares are of the
+unwrapped total. Times are medians over ``--rounds`` rounds; the machine is shared, so
+read the ratios rather than the absolute rates.
+
+Run: ``PYTHONPATH=. python benchmarks/bench_lattice.py [--rounds N] [--profile]``.
 """
 
 from __future__ import annotations
@@ -23,6 +42,7 @@ from __future__ import annotations
 import argparse
 import cProfile
 import heapq
+import importlib
 import math
 import pstats
 import time
@@ -37,35 +57,61 @@ from boss_tutorial.motion.lattice import (
     mprim_lattice,
     read_sbpl_env,
 )
+from boss_tutorial.motion.lattice import graph as graph_module
 from boss_tutorial.paths import data_path
 from boss_tutorial.search import AnytimeDStar, astar
 from boss_tutorial.search.costs import COST_SCALE
-from boss_tutorial.world.inflation import Box, Footprint, inflate, obstacle_map
+from boss_tutorial.world.inflation import Box, Circle, Footprint, inflate, obstacle_map
 from boss_tutorial.world.mprim import read_mprim
 
+# the modules whose heap calls Parts records (the package exports a function named astar)
+astar_module = importlib.import_module("boss_tutorial.search.astar")
+queue_module = importlib.import_module("boss_tutorial.search.queue")
+
 INF = math.inf
+GOAL = 40_000  # expansions per second (issue 15)
 
 
 # -- the problems ------------------------------------------------------------------------------
-def parking_lot(lattice):
-    """Notebook 11's lot: two rows of parked cars, one free spot."""
+def parking_lot(lattice, extra=()):
+    """Notebook 11's lot: two rows of parked cars, one free spot (and ``extra`` obstacles)."""
     cars = [Box(x, 19.6, math.pi / 2, 4.8, 1.9) for x in (4.0, 7.0, 10.0, 16.0, 19.0, 22.0, 25.0)]
     cars += [Box(x, 2.4, math.pi / 2, 4.8, 1.9) for x in (4.0, 7.0, 10.0, 13.0, 16.0, 19.0)]
-    om = obstacle_map(cars, 30.0, 22.0, 0.5)
+    om = obstacle_map(cars + list(extra), 30.0, 22.0, 0.5)
     return inflate(om, lattice.footprint, dangerous_cost=2.0, k_decay=2.0), om
+
+
+START = (3.25, 11.25, 0.0)
+NOSE_IN = (13.25, 16.25, math.pi / 2)
+BACK_IN = (13.25, 18.25, -math.pi / 2)
+BLOCKER = Circle((9.0, 11.2), 0.5)   # notebook 11's blocker on the nose-in path
+
+
+class Problem:
+    """A lattice, its maps, a start pose (with direction) and a goal pose."""
+
+    def __init__(self, name, lattice, cm, om, start, goal):
+        self.name, self.lattice, self.cm, self.om = name, lattice, cm, om
+        self.start_pose, self.goal_pose = start, goal
+
+    def fresh(self):
+        graph = LatticeGraph(self.lattice, self.cm, obstacles=self.om)
+        x, y, th, iv = self.start_pose
+        return graph, graph.snap(x, y, th, REVERSE if iv else 0), graph.snap(*self.goal_pose,
+                                                                             STOPPED)
 
 
 def problems():
     lat = car_lattice(0.5)
     cm, om = parking_lot(lat)
-    yield "lot: nose in", lat, cm, om, (3.25, 11.25, 0.0, 0), (13.25, 16.25, math.pi / 2)
-    yield "lot: back in", lat, cm, om, (3.25, 11.25, 0.0, 0), (13.25, 18.25, -math.pi / 2)
+    yield Problem("lot: nose in", lat, cm, om, START + (0,), NOSE_IN)
+    yield Problem("lot: back in", lat, cm, om, START + (0,), BACK_IN)
     env = read_sbpl_env(data_path("sbpl/nav3d_env1.cfg"))
     pr2 = mprim_lattice(read_mprim(data_path("sbpl/pr2.mprim")),
                         Footprint(0.05, 0.05, 0.025, "center"),
                         nominal_vel=env.nominal_vel, time_to_turn_45_s=env.time_to_turn_45_s)
     cm, om = env.maps()
-    yield "nav3d_env1 pr2", pr2, cm, om, env.start + (0,), env.goal
+    yield Problem("nav3d_env1 pr2", pr2, cm, om, env.start + (0,), env.goal)
 
 
 # -- the peer: a plain A* over flat arrays ----------------------------------------------------
@@ -134,89 +180,295 @@ def peer_astar(graph, tables, hvals, start, goal):
     return INF, expansions
 
 
-# -- running ---------------------------------------------------------------------------------
-def run(args):
-    rows = []
-    for name, lat, cm, om, start_pose, goal_pose in problems():
-        t0 = time.perf_counter()
-        lat.prepare_hfs()
-        t_hfs = time.perf_counter() - t0
+def run_peer(graph, s, goal):
+    """The peer on ``graph``'s map: (seconds of its timed search, expansions, cost,
+    seconds of its numpy tables). Its heuristic values are the library's (the same h),
+    read from a table filled by an untimed first run."""
+    t0 = time.perf_counter()
+    tables = peer_tables(graph)
+    t_tables = time.perf_counter() - t0
+    h_to = graph.heuristic_to(goal)
+    hcache = {}
 
-        def fresh(lat=lat, cm=cm, om=om, start_pose=start_pose, goal_pose=goal_pose):
-            graph = LatticeGraph(lat, cm, obstacles=om)
-            return (graph, graph.snap(*start_pose[:3], REVERSE if start_pose[3] else 0),
-                    graph.snap(*goal_pose, STOPPED))
+    def hvals(sid):
+        v = hcache.get(sid)
+        if v is None:
+            v = hcache[sid] = h_to(sid)
+        return v
 
-        t0 = time.perf_counter()
-        graph, s, goal = fresh()
-        t_graph = time.perf_counter() - t0
-        results = {}
-        for _ in range(args.rounds):
-            # the peer: tables and heuristic values outside its timed search
-            graph, s, goal = fresh()
-            tables = peer_tables(graph)
-            n = lat.num_headings
-            hcache = {}
+    peer_astar(graph, tables, hvals, s, goal)                  # fills the h table
+    t0 = time.perf_counter()
+    cost, exp = peer_astar(graph, tables, hcache.__getitem__, s, goal)
+    return time.perf_counter() - t0, exp, cost, t_tables
 
-            def hvals(sid, graph=graph, goal=goal, hcache=hcache, n=n):
-                v = hcache.get(sid)
-                if v is None:
-                    iv = sid % 3
-                    ith = (sid // 3) % n
-                    iy, ix = divmod(sid // 3 // n, graph.width)
-                    v = hcache[sid] = graph.heuristic(graph.state(ix, iy, ith, iv), goal)
-                return v
 
-            gx, gy, gth, gv = graph.coords[goal]
-            gid = ((gy * graph.width + gx) * n + gth) * 3 + gv
-            sx, sy, sth, sv = graph.coords[s]
-            sid = ((sy * graph.width + sx) * n + sth) * 3 + sv
-            peer_astar(graph, tables, hvals, sid, gid)          # fills the h table
+# -- the planners -------------------------------------------------------------------------------
+def make_search(planner, graph, s, goal):
+    """A function that runs ``planner`` once on ``graph`` (its one-time h_FS grid built
+    here, outside the timed call) and returns its PlanResult."""
+    if planner == "A*":
+        graph.heuristic_to(goal)
+        return lambda: astar(graph, s, goal)
+    ad = AnytimeDStar(graph, s, goal, epsilon=float(planner.split("=")[1]))
+    return ad.plan
+
+
+def timed(fn):
+    t0 = time.perf_counter()
+    r = fn()
+    return time.perf_counter() - t0, r
+
+
+# -- where the time goes ------------------------------------------------------------------------
+class Parts:
+    """Thin timing wrappers around the graph's one-time work and a recorder of heap
+    operations, installed for one run (``with Parts() as parts: ...``)."""
+
+    def __init__(self):
+        self.seconds = {"edge costs": 0.0, "successor lists": 0.0, "heuristic": 0.0}
+        self.heap_ops: list = []
+        self.tile_calls: list = []
+        self._saved = []
+
+    def _patch(self, owner, name, new):
+        self._saved.append((owner, name, getattr(owner, name)))
+        setattr(owner, name, new)
+
+    def __enter__(self):
+        parts = self
+        G = graph_module.LatticeGraph
+        real_tile, real_h = G._tile, G._h
+        real_succ, real_pred = G.successors, G.predecessors
+
+        def tile(graph, iy, k, inward=False):
             t0 = time.perf_counter()
-            cost, exp = peer_astar(graph, tables, hcache.__getitem__, sid, gid)
-            results.setdefault("peer A*", []).append((time.perf_counter() - t0, exp, cost))
-            graph, s, goal = fresh()
-            t0 = time.perf_counter()
-            r = astar(graph, s, goal)
-            results.setdefault("A*", []).append((time.perf_counter() - t0, r.expansions, r.cost))
-            for eps in (1.0, 3.0):
-                graph, s, goal = fresh()
-                planner = AnytimeDStar(graph, s, goal, epsilon=eps)
+            out = real_tile(graph, iy, k, inward)
+            dt = time.perf_counter() - t0
+            parts.seconds["edge costs"] += dt
+            parts._nested += dt
+            parts.tile_calls.append((graph, iy, k, inward))
+            return out
+
+        def lists(real):
+            def wrapper(graph, s):
+                if s in (graph._succ if real is real_succ else graph._pred):
+                    return real(graph, s)
+                parts._nested = 0.0
                 t0 = time.perf_counter()
-                r = planner.plan()
-                results.setdefault(f"AD* eps={eps:g}", []).append(
-                    (time.perf_counter() - t0, r.expansions, r.cost))
-        peer_rate = None
-        for planner, runs in results.items():
-            dt = float(np.median([t for t, _, _ in runs]))
-            exp, cost = runs[0][1], runs[0][2]
-            rate = exp / dt
-            if planner == "peer A*":
-                peer_rate, peer_cost = rate, cost
-            rows.append((name, planner, exp, dt, rate, rate / peer_rate,
-                         "ok" if cost == peer_cost else f"COST {cost} != {peer_cost}"))
-        print(f"{name}: h_FS tables {t_hfs:.2f} s (once per lattice), graph {t_graph:.3f} s, "
-              f"optimal cost {peer_cost / COST_SCALE:.2f} s")
+                out = real(graph, s)
+                parts.seconds["successor lists"] += time.perf_counter() - t0 - parts._nested
+                return out
+            return wrapper
+
+        def h(graph, a, b, ref):
+            t0 = time.perf_counter()
+            out = real_h(graph, a, b, ref)
+            parts.seconds["heuristic"] += time.perf_counter() - t0
+            return out
+
+        self._nested = 0.0
+        self._patch(G, "_tile", tile)
+        self._patch(G, "successors", lists(real_succ))
+        self._patch(G, "predecessors", lists(real_pred))
+        self._patch(G, "_h", h)
+        # heap operations: A* calls heappush / heappop by name, AD*'s PriorityQueue via
+        # the heapq module; record them (to replay alone) without changing what they do
+        ops = self.heap_ops
+
+        def push(heap, item):
+            ops.append((0, item))
+            heapq.heappush(heap, item)
+
+        def pop(heap):
+            item = heapq.heappop(heap)
+            ops.append((1, item))
+            return item
+
+        class RecordingHeapq:
+            heappush, heappop, heapify = staticmethod(push), staticmethod(pop), \
+                staticmethod(heapq.heapify)
+
+        for name, fn in (("heappush", push), ("heappop", pop)):
+            if hasattr(astar_module, name):
+                self._patch(astar_module, name, fn)
+        self._patch(queue_module, "heapq", RecordingHeapq)
+        return self
+
+    def __exit__(self, *exc):
+        for owner, name, value in reversed(self._saved):
+            setattr(owner, name, value)
+
+    def heap_seconds(self) -> float:
+        """The recorded pushes and pops replayed on a fresh heap (AD*'s re-keyings
+        rebuild the heap with heapify; those are not replayed, a slight under-estimate)."""
+        heap, push, pop = [], heapq.heappush, heapq.heappop
+        t0 = time.perf_counter()
+        for op, item in self.heap_ops:
+            if op == 0:
+                push(heap, item)
+            elif heap:
+                pop(heap)
+        return time.perf_counter() - t0
+
+    def footprint_share(self) -> float:
+        """The share of the edge-cost tables that is the footprint's collision check:
+        the same blocks priced again with and without it."""
+        with_fp = without = 0.0
+        for graph, iy, k, inward in self.tile_calls:
+            specs = (graph._in if inward else graph._out)[k]
+            t = iy // graph_module.TILE_ROWS
+            y0 = t * graph_module.TILE_ROWS
+            y1 = min(graph.height, y0 + graph_module.TILE_ROWS)
+            lo, n = (y0 + graph.pad) * graph.pw, (y1 - y0) * graph.pw
+            t0 = time.perf_counter()
+            graph._costs(lo, n, specs)
+            t1 = time.perf_counter()
+            graph._costs(lo, n, [(c, [], b) for c, _, b in specs])
+            t2 = time.perf_counter()
+            with_fp, without = with_fp + t1 - t0, without + t2 - t1
+        return max(0.0, 1.0 - without / with_fp) if with_fp > 0 else 0.0
+
+
+# -- running ---------------------------------------------------------------------------------
+def measure(problem, rounds):
+    """Rows of the two tables for one problem (and its repair, for the lot's nose in)."""
+    rows, shares = [], []
+    t0 = time.perf_counter()
+    problem.lattice.prepare_hfs()
+    t_hfs = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    graph, s, goal = problem.fresh()
+    t_graph = time.perf_counter() - t0
+    peer = [run_peer(*problem.fresh()) for _ in range(rounds)]
+    peer_dt = float(np.median([p[0] for p in peer]))
+    peer_exp, peer_cost, peer_tables_s = peer[0][1], peer[0][2], min(p[3] for p in peer)
+    peer_rate = peer_exp / peer_dt
+    t0 = time.perf_counter()
+    graph.heuristic_to(goal)
+    t_hfs_goal = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    graph.heuristic_from(s)
+    t_hfs_start = time.perf_counter() - t0
+    print(f"{problem.name}: {graph.width} x {graph.height} cells x "
+          f"{problem.lattice.num_headings} headings x 3, "
+          f"{len(problem.lattice.primitives)} primitives; once per lattice: h_FS tables "
+          f"{t_hfs:.2f} s; per graph: {1e3 * t_graph:.1f} ms; per fixed end: h_FS grid "
+          f"{1e3 * t_hfs_goal:.1f} ms (goal, A*), {1e3 * t_hfs_start:.1f} ms (start, AD*); "
+          f"peer's cost tables {1e3 * peer_tables_s:.0f} ms (whole map); optimal cost "
+          f"{peer_cost / COST_SCALE:.2f} s")
+    for planner in ("A*", "AD* eps=1", "AD* eps=3"):
+        first, kept = [], []
+        for _ in range(rounds):
+            graph, s, goal = problem.fresh()
+            dt, r = timed(make_search(planner, graph, s, goal))
+            first.append(dt)
+            kept.append(timed(make_search(planner, graph, s, goal))[0])
+        ok = "ok" if r.cost == peer_cost else f"COST {r.cost} != {peer_cost}"
+        rows.append((problem.name, planner, r.expansions, float(np.median(first)),
+                     float(np.median(kept)), peer_rate, ok))
+        graph, s, goal = problem.fresh()
+        with Parts() as parts:
+            make_search(planner, graph, s, goal)()
+        shares.append((problem.name, planner, rows[-1][3], parts))
+    if problem.name == "lot: nose in":
+        rows.append(repair_row(problem, rounds, shares))
+    return rows, shares
+
+
+def repair_row(problem, rounds, shares):
+    """AD* (eps = 3, as notebook 11) repairs its nose-in plan after the blocker appears;
+    the peer plans from scratch on the new map."""
+    cm2, om2 = parking_lot(problem.lattice, [BLOCKER])
+    times, maps, edges = [], [], []
+    for i in range(rounds + 1):
+        graph, s, goal = problem.fresh()
+        planner = AnytimeDStar(graph, s, goal, epsilon=3.0)
+        planner.plan()
+        t0 = time.perf_counter()
+        changes = graph.update_map(costmap=cm2, obstacles=om2)
+        t1 = time.perf_counter()
+        planner.update_edges(changes)
+        t2 = time.perf_counter()
+        if i < rounds:
+            dt, r = timed(planner.plan)
+            times.append(dt)
+            maps.append(t1 - t0)
+            edges.append(t2 - t1)
+        else:
+            with Parts() as parts:
+                planner.plan()
+            shares.append(("lot: repair", "AD* eps=3", float(np.median(times)), parts))
+    fresh = LatticeGraph(problem.lattice, cm2, obstacles=om2)
+    s = fresh.snap(*problem.start_pose[:3])
+    goal = fresh.snap(*problem.goal_pose, STOPPED)
+    peer = [run_peer(fresh, s, goal) for _ in range(rounds)]
+    peer_rate = peer[0][1] / float(np.median([p[0] for p in peer]))
+    ok = "ok" if r.cost == peer[0][2] else f"COST {r.cost} != {peer[0][2]}"
+    print(f"lot: repair: a blocker on the nose-in path: update_map "
+          f"{1e3 * float(np.median(maps)):.0f} ms ({len(changes)} changed edges), "
+          f"update_edges {1e3 * float(np.median(edges)):.0f} ms; then AD*'s repair "
+          f"(the peer plans from scratch)")
+    return ("lot: repair", "AD* eps=3", r.expansions, float(np.median(times)), None,
+            peer_rate, ok)
+
+
+def report(rows, shares):
     print()
-    print(f"{'problem':16s} {'planner':11s} {'expansions':>10s} {'time [s]':>9s} "
-          f"{'exp/s':>9s} {'/ peer':>7s}  cost")
-    for name, planner, exp, dt, rate, ratio, ok in rows:
-        print(f"{name:16s} {planner:11s} {exp:10d} {dt:9.3f} {rate:9.0f} {ratio:7.2f}  {ok}")
+    print(f"{'problem':15s} {'planner':10s} {'expansions':>10s} | {'first':>8s} "
+          f"{'exp/s':>8s} | {'kept':>8s} {'exp/s':>8s} | {'peer':>8s} | "
+          f"{'first/peer':>10s} {'kept/peer':>9s}  cost")
+    print(f"{'':15s} {'':10s} {'':10s} | {'[ms]':>8s} {'':8s} | {'[ms]':>8s} {'':8s} | "
+          f"{'exp/s':>8s} |")
+    for name, planner, exp, first, kept, peer_rate, ok in rows:
+        r1 = exp / first
+        k = (f"{1e3 * kept:8.1f} {exp / kept:8.0f}" if kept else f"{'-':>8s} {'-':>8s}")
+        k_ratio = f"{exp / kept / peer_rate:9.2f}" if kept else f"{'-':>9s}"
+        print(f"{name:15s} {planner:10s} {exp:10d} | {1e3 * first:8.1f} {r1:8.0f} | {k} | "
+              f"{peer_rate:8.0f} | {r1 / peer_rate:10.2f} {k_ratio}  {ok}")
+    print(f"\ngoal: {GOAL} expansions per second. first: a new graph (edge costs, successor "
+          f"lists and heuristic values built during the search); kept: the same search again "
+          f"on that graph; peer: flat arrays, every table filled before its timed search.")
+    print("\nwhere the first search's time goes (share of its time; edge costs include the "
+          "footprint's collision check, whose share of them is given)")
+    print(f"{'problem':15s} {'planner':10s} {'time [ms]':>9s} {'edge costs':>10s} "
+          f"{'(footprint)':>11s} {'succ. lists':>11s} {'heuristic':>9s} {'heap':>6s} "
+          f"{'planner':>8s}")
+    for name, planner, total, parts in shares:
+        sec = dict(parts.seconds)
+        sec["heap"] = parts.heap_seconds()
+        rest = total - sum(sec.values())
+        pct = {k: 100 * v / total for k, v in sec.items()}
+        print(f"{name:15s} {planner:10s} {1e3 * total:9.1f} {pct['edge costs']:9.0f}% "
+              f"{100 * parts.footprint_share():10.0f}% {pct['successor lists']:10.0f}% "
+              f"{pct['heuristic']:8.0f}% {pct['heap']:5.0f}% {100 * rest / total:7.0f}%")
+
+
+def profile():
+    """cProfile's top entries of A* and AD* (eps = 1) on the nose-in lot (a new graph)."""
+    problem = next(problems())
+    for label in ("A*", "AD* eps=1"):
+        graph, s, goal = problem.fresh()
+        search = make_search(label, graph, s, goal)
+        prof = cProfile.Profile()
+        prof.runcall(search)
+        print(f"\n{label} on '{problem.name}', top costs:")
+        pstats.Stats(prof).sort_stats("tottime").print_stats(10)
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--rounds", type=int, default=3, help="rounds per planner (median)")
+    parser.add_argument("--profile", action="store_true", help="cProfile A* and AD*")
+    args = parser.parse_args()
+    rows, shares = [], []
+    for problem in problems():
+        r, s = measure(problem, args.rounds)
+        rows += r
+        shares += s
+    report(rows, shares)
     if args.profile:
-        for label, call in (("A*", lambda g, s, t: astar(g, s, t)),
-                            ("AD* eps=1", lambda g, s, t: AnytimeDStar(g, s, t,
-                                                                       epsilon=1.0).plan())):
-            name, lat, cm, om, start_pose, goal_pose = next(problems())
-            graph = LatticeGraph(lat, cm, obstacles=om)
-            s, goal = graph.snap(*start_pose[:3]), graph.snap(*goal_pose, STOPPED)
-            prof = cProfile.Profile()
-            prof.runcall(call, graph, s, goal)
-            print(f"\n{label} on '{name}', top costs:")
-            pstats.Stats(prof).sort_stats("tottime").print_stats(8)
+        profile()
 
 
 if __name__ == "__main__":
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--rounds", type=int, default=2, help="rounds per planner (median)")
-    parser.add_argument("--profile", action="store_true", help="cProfile A* and AD*")
-    run(parser.parse_args())
+    main()

@@ -184,6 +184,7 @@ class LatticeGraph:
         self._h2d: dict = {}
         self._h_to: dict = {}
         self._h_from: dict = {}
+        self._to_fn = self._from_fn = None   # the fixed ends' h functions, made on demand
         if not hasattr(self, "_fs_grids"):
             self._h_ref = (None, None)
             self._fs_grids: dict = {}
@@ -444,27 +445,40 @@ class LatticeGraph:
         """Free-space lower bound of the cost from ``a`` to ``b`` (see Lattice.h_fs)."""
         return self.lattice.h_fs(self.coords[a], self.coords[b])
 
-    def _h(self, a: int, b: int, ref: int):
-        """h(a, b) computed, ``ref`` (``a`` or ``b``) being the end that stays fixed."""
+    def _h_function(self, ref: int, towards: bool):
+        """h between the fixed end ``ref`` and any state, as a function of the other
+        end's id: ``h(s, ref)`` if ``towards`` else ``h(ref, s)`` (``s != ref``). The
+        fixed end's tables (its h_FS grid, its h_2D search) are looked up once, here."""
         mode = self._heuristic_mode
         if mode == "zero":
-            return 0
-        towards = ref == b
-        other = a if towards else b
-        if mode != "2d":
-            # h_FS of every state at once from the fixed end (numpy), read by id
-            hf = self._fs_grid(ref, towards)[other].item()
-            if mode == "fs":
-                return hf
+            return lambda s: 0
+        # h_FS of every state at once from the fixed end (numpy), read by id
+        h_fs = self._fs_grid(ref, towards).item if mode != "2d" else None
+        if mode == "fs":
+            return h_fs
         # h_2D from the fixed end's grid Dijkstra, read at the other end's cell
-        row = 3 * self.lattice.num_headings
-        pad, pw, w = self.pad, self.pw, self.width
+        row, pad, pw, w = 3 * self.lattice.num_headings, self.pad, self.pw, self.width
         ry, rx = divmod(ref // row, w)
-        oy, ox = divmod(other // row, w)
-        h2 = self._h2d_from((ry + pad) * pw + rx + pad).distance((oy + pad) * pw + ox + pad)
-        if mode == "2d" or h2 == INF:
-            return h2
-        return h2 if h2 > hf else hf
+        distance = self._h2d_from((ry + pad) * pw + rx + pad).distance
+
+        def h(s):
+            oy, ox = divmod(s // row, w)
+            h2 = distance((oy + pad) * pw + ox + pad)
+            if h_fs is None or h2 == INF:
+                return h2
+            hf = h_fs(s)
+            return h2 if h2 > hf else hf
+        return h
+
+    def _fixed_function(self, towards: bool):
+        """The current fixed end's :meth:`_h_function` (made again after a map change)."""
+        if towards:
+            if self._to_fn is None:
+                self._to_fn = self._h_function(self._h_ref[1], True)
+            return self._to_fn
+        if self._from_fn is None:
+            self._from_fn = self._h_function(self._h_ref[0], False)
+        return self._from_fn
 
     def _fs_grid(self, ref: int, towards: bool):
         key = (ref, towards)
@@ -482,7 +496,8 @@ class LatticeGraph:
 
         The goal becomes the fixed end: its h_FS grid is built here, before the search
         (a few milliseconds of numpy); h_2D's grid Dijkstra from the goal's cell runs
-        lazily, only as far out as the search reads. Values are kept.
+        lazily, only as far out as the search reads. Values are kept. The function
+        answers for the map of the moment it was made: ask again after :meth:`update_map`.
 
         Examples
         --------
@@ -515,18 +530,16 @@ class LatticeGraph:
                              f"of this lattice graph")
         ref_a, ref_b = self._h_ref
         if towards and ref_b != ref:
-            self._h_ref, self._h_to = (ref_a, ref), {}
+            self._h_ref, self._h_to, self._to_fn = (ref_a, ref), {}, None
         elif not towards and ref_a != ref:
-            self._h_ref, self._h_from = (ref, ref_b), {}
-        if self._heuristic_mode in ("max", "fs"):
-            self._fs_grid(ref, towards)          # the one-time table, built now
-        memo, compute = (self._h_to, self._h) if towards else (self._h_from, self._h)
+            self._h_ref, self._h_from, self._from_fn = (ref, ref_b), {}, None
+        compute = self._fixed_function(towards)   # the one-time tables, built now
+        memo = self._h_to if towards else self._h_from
 
         def h(s):
             v = memo.get(s)
             if v is None:
-                v = memo[s] = 0 if s == ref else (
-                    compute(s, ref, ref) if towards else compute(ref, s, ref))
+                v = memo[s] = 0 if s == ref else compute(s)
             return v
         return h
 
@@ -545,15 +558,16 @@ class LatticeGraph:
         if b == ref_b:
             v = self._h_to.get(a)
             if v is None:
-                v = self._h_to[a] = self._h(a, b, b)
+                v = self._h_to[a] = (self._to_fn or self._fixed_function(True))(a)
             return v
         if a == ref_a:
             v = self._h_from.get(b)
             if v is None:
-                v = self._h_from[b] = self._h(a, b, a)
+                v = self._h_from[b] = (self._from_fn or self._fixed_function(False))(b)
             return v
         self._h_ref, self._h_to, self._h_from = (a, b), {}, {}
-        v = self._h_to[a] = self._h_from[b] = self._h(a, b, b)
+        self._to_fn = self._from_fn = None
+        v = self._h_to[a] = self._fixed_function(True)(a)
         return v
 
     @property
@@ -569,6 +583,7 @@ class LatticeGraph:
             self.lattice.prepare_hfs()
         self._heuristic_mode = mode
         self._h_ref, self._h_to, self._h_from = (None, None), {}, {}
+        self._to_fn = self._from_fn = None
 
     # -- changes of the map ------------------------------------------------------------
     def update_map(self, costmap: CostMap | None = None,

@@ -70,6 +70,8 @@ queue_module = importlib.import_module("boss_tutorial.search.queue")
 
 INF = math.inf
 GOAL = 40_000  # expansions per second (issue 15)
+#: the planners' and the peer's timings: CPU time of this process (the machine is shared)
+clock = time.process_time
 
 
 # -- the problems ------------------------------------------------------------------------------
@@ -184,9 +186,9 @@ def run_peer(graph, s, goal):
     """The peer on ``graph``'s map: (seconds of its timed search, expansions, cost,
     seconds of its numpy tables). Its heuristic values are the library's (the same h),
     read from a table filled by an untimed first run."""
-    t0 = time.perf_counter()
+    t0 = clock()
     tables = peer_tables(graph)
-    t_tables = time.perf_counter() - t0
+    t_tables = clock() - t0
     h_to = graph.heuristic_to(goal)
     hcache = {}
 
@@ -197,9 +199,9 @@ def run_peer(graph, s, goal):
         return v
 
     peer_astar(graph, tables, hvals, s, goal)                  # fills the h table
-    t0 = time.perf_counter()
+    t0 = clock()
     cost, exp = peer_astar(graph, tables, hcache.__getitem__, s, goal)
-    return time.perf_counter() - t0, exp, cost, t_tables
+    return clock() - t0, exp, cost, t_tables
 
 
 # -- the planners -------------------------------------------------------------------------------
@@ -214,9 +216,9 @@ def make_search(planner, graph, s, goal):
 
 
 def timed(fn):
-    t0 = time.perf_counter()
+    t0 = clock()
     r = fn()
-    return time.perf_counter() - t0, r
+    return clock() - t0, r
 
 
 # -- where the time goes ------------------------------------------------------------------------
@@ -228,6 +230,7 @@ class Parts:
         self.seconds = {"edge costs": 0.0, "successor lists": 0.0, "heuristic": 0.0}
         self.heap_ops: list = []
         self.tile_calls: list = []
+        self.total = 0.0      # the wrapped run's own time (perf_counter, like the parts)
         self._saved = []
 
     def _patch(self, owner, name, new):
@@ -237,7 +240,7 @@ class Parts:
     def __enter__(self):
         parts = self
         G = graph_module.LatticeGraph
-        real_tile, real_h = G._tile, G._h
+        real_tile, real_h_function = G._tile, G._h_function
         real_succ, real_pred = G.successors, G.predecessors
 
         def tile(graph, iy, k, inward=False):
@@ -260,17 +263,21 @@ class Parts:
                 return out
             return wrapper
 
-        def h(graph, a, b, ref):
-            t0 = time.perf_counter()
-            out = real_h(graph, a, b, ref)
-            parts.seconds["heuristic"] += time.perf_counter() - t0
-            return out
+        def h_function(graph, ref, towards):
+            fn = real_h_function(graph, ref, towards)
+
+            def timed_h(s):
+                t0 = time.perf_counter()
+                v = fn(s)
+                parts.seconds["heuristic"] += time.perf_counter() - t0
+                return v
+            return timed_h
 
         self._nested = 0.0
         self._patch(G, "_tile", tile)
         self._patch(G, "successors", lists(real_succ))
         self._patch(G, "predecessors", lists(real_pred))
-        self._patch(G, "_h", h)
+        self._patch(G, "_h_function", h_function)
         # heap operations: A* calls heappush / heappop by name, AD*'s PriorityQueue via
         # the heapq module; record them (to replay alone) without changing what they do
         ops = self.heap_ops
@@ -330,32 +337,48 @@ class Parts:
 
 
 # -- running ---------------------------------------------------------------------------------
+def parts_of(run, rounds):
+    """``rounds`` runs of ``run(parts)`` inside :class:`Parts`; ``run`` sets
+    ``parts.total`` around the part of it that is the search."""
+    out = []
+    for _ in range(rounds):
+        with Parts() as parts:
+            run(parts)
+        out.append(parts)
+    return out
+
+
+def search_in(parts, search):
+    t0 = time.perf_counter()
+    search()
+    parts.total = time.perf_counter() - t0
+
+
 def measure(problem, rounds):
     """Rows of the two tables for one problem (and its repair, for the lot's nose in)."""
     rows, shares = [], []
-    t0 = time.perf_counter()
+    t0 = clock()
     problem.lattice.prepare_hfs()
-    t_hfs = time.perf_counter() - t0
-    t0 = time.perf_counter()
+    t_hfs = clock() - t0
+    t0 = clock()
     graph, s, goal = problem.fresh()
-    t_graph = time.perf_counter() - t0
+    t_graph = clock() - t0
     peer = [run_peer(*problem.fresh()) for _ in range(rounds)]
-    peer_dt = float(np.median([p[0] for p in peer]))
-    peer_exp, peer_cost, peer_tables_s = peer[0][1], peer[0][2], min(p[3] for p in peer)
-    peer_rate = peer_exp / peer_dt
-    t0 = time.perf_counter()
+    peer_exp, peer_cost = peer[0][1], peer[0][2]
+    peer_rate = peer_exp / min(p[0] for p in peer)
+    t0 = clock()
     graph.heuristic_to(goal)
-    t_hfs_goal = time.perf_counter() - t0
-    t0 = time.perf_counter()
+    t_hfs_goal = clock() - t0
+    t0 = clock()
     graph.heuristic_from(s)
-    t_hfs_start = time.perf_counter() - t0
+    t_hfs_start = clock() - t0
     print(f"{problem.name}: {graph.width} x {graph.height} cells x "
           f"{problem.lattice.num_headings} headings x 3, "
-          f"{len(problem.lattice.primitives)} primitives; once per lattice: h_FS tables "
+          f"{len(problem.lattice.primitives)} primitives. Once per lattice: h_FS tables "
           f"{t_hfs:.2f} s; per graph: {1e3 * t_graph:.1f} ms; per fixed end: h_FS grid "
           f"{1e3 * t_hfs_goal:.1f} ms (goal, A*), {1e3 * t_hfs_start:.1f} ms (start, AD*); "
-          f"peer's cost tables {1e3 * peer_tables_s:.0f} ms (whole map); optimal cost "
-          f"{peer_cost / COST_SCALE:.2f} s")
+          f"the peer's cost tables: {1e3 * min(p[3] for p in peer):.0f} ms (whole map). "
+          f"Optimal cost {peer_cost / COST_SCALE:.2f} s")
     for planner in ("A*", "AD* eps=1", "AD* eps=3"):
         first, kept = [], []
         for _ in range(rounds):
@@ -364,83 +387,97 @@ def measure(problem, rounds):
             first.append(dt)
             kept.append(timed(make_search(planner, graph, s, goal))[0])
         ok = "ok" if r.cost == peer_cost else f"COST {r.cost} != {peer_cost}"
-        rows.append((problem.name, planner, r.expansions, float(np.median(first)),
-                     float(np.median(kept)), peer_rate, ok))
-        graph, s, goal = problem.fresh()
-        with Parts() as parts:
-            make_search(planner, graph, s, goal)()
-        shares.append((problem.name, planner, rows[-1][3], parts))
+        rows.append((problem.name, planner, r.expansions, min(first), min(kept), peer_rate,
+                     ok))
+
+        def first_run(parts, planner=planner):
+            graph, s, goal = problem.fresh()
+            search_in(parts, make_search(planner, graph, s, goal))
+        shares.append((problem.name, planner, parts_of(first_run, rounds)))
     if problem.name == "lot: nose in":
         rows.append(repair_row(problem, rounds, shares))
     return rows, shares
 
 
+def planned_then_blocked(problem, cm2, om2):
+    """AD* (eps = 3, as in notebook 11) has planned the nose-in lot, then the blocker
+    appears: (planner, seconds of update_map, of update_edges, changed edges)."""
+    graph, s, goal = problem.fresh()
+    planner = AnytimeDStar(graph, s, goal, epsilon=3.0)
+    planner.plan()
+    t0 = clock()
+    changes = graph.update_map(costmap=cm2, obstacles=om2)
+    t1 = clock()
+    planner.update_edges(changes)
+    return planner, t1 - t0, clock() - t1, len(changes)
+
+
 def repair_row(problem, rounds, shares):
-    """AD* (eps = 3, as notebook 11) repairs its nose-in plan after the blocker appears;
-    the peer plans from scratch on the new map."""
+    """AD* repairs its nose-in plan after the blocker appears; the peer plans from scratch
+    on the new map."""
     cm2, om2 = parking_lot(problem.lattice, [BLOCKER])
-    times, maps, edges = [], [], []
-    for i in range(rounds + 1):
-        graph, s, goal = problem.fresh()
-        planner = AnytimeDStar(graph, s, goal, epsilon=3.0)
-        planner.plan()
-        t0 = time.perf_counter()
-        changes = graph.update_map(costmap=cm2, obstacles=om2)
-        t1 = time.perf_counter()
-        planner.update_edges(changes)
-        t2 = time.perf_counter()
-        if i < rounds:
-            dt, r = timed(planner.plan)
-            times.append(dt)
-            maps.append(t1 - t0)
-            edges.append(t2 - t1)
-        else:
-            with Parts() as parts:
-                planner.plan()
-            shares.append(("lot: repair", "AD* eps=3", float(np.median(times)), parts))
+    runs = []
+    for _ in range(rounds):
+        planner, t_map, t_edges, n_changes = planned_then_blocked(problem, cm2, om2)
+        dt, r = timed(planner.plan)
+        runs.append((dt, t_map, t_edges))
+
+    def repair(parts):
+        planner = planned_then_blocked(problem, cm2, om2)[0]
+        search_in(parts, planner.plan)
+    shares.append(("lot: repair", "AD* eps=3", parts_of(repair, rounds)))
     fresh = LatticeGraph(problem.lattice, cm2, obstacles=om2)
     s = fresh.snap(*problem.start_pose[:3])
     goal = fresh.snap(*problem.goal_pose, STOPPED)
     peer = [run_peer(fresh, s, goal) for _ in range(rounds)]
-    peer_rate = peer[0][1] / float(np.median([p[0] for p in peer]))
+    peer_rate = peer[0][1] / min(p[0] for p in peer)
     ok = "ok" if r.cost == peer[0][2] else f"COST {r.cost} != {peer[0][2]}"
-    print(f"lot: repair: a blocker on the nose-in path: update_map "
-          f"{1e3 * float(np.median(maps)):.0f} ms ({len(changes)} changed edges), "
-          f"update_edges {1e3 * float(np.median(edges)):.0f} ms; then AD*'s repair "
-          f"(the peer plans from scratch)")
-    return ("lot: repair", "AD* eps=3", r.expansions, float(np.median(times)), None,
+    print(f"lot: repair: the blocker appears on the nose-in path: update_map "
+          f"{1e3 * min(t[1] for t in runs):.0f} ms ({n_changes} changed edges), "
+          f"update_edges {1e3 * min(t[2] for t in runs):.0f} ms, then AD*'s repair "
+          f"(the peer plans from scratch on the new map)")
+    return ("lot: repair", "AD* eps=3", r.expansions, min(t[0] for t in runs), None,
             peer_rate, ok)
 
 
 def report(rows, shares):
     print()
-    print(f"{'problem':15s} {'planner':10s} {'expansions':>10s} | {'first':>8s} "
-          f"{'exp/s':>8s} | {'kept':>8s} {'exp/s':>8s} | {'peer':>8s} | "
-          f"{'first/peer':>10s} {'kept/peer':>9s}  cost")
-    print(f"{'':15s} {'':10s} {'':10s} | {'[ms]':>8s} {'':8s} | {'[ms]':>8s} {'':8s} | "
-          f"{'exp/s':>8s} |")
+    print(f"{'problem':15s} {'planner':10s} {'expansions':>10s} | {'first':>7s} "
+          f"{'exp/s':>8s} | {'kept':>7s} {'exp/s':>8s} | {'peer':>8s} | "
+          f"{'first/peer':>10s} {'kept/peer':>9s} | cost")
+    print(f"{'':15s} {'':10s} {'':10s} | {'[ms]':>7s} {'':8s} | {'[ms]':>7s} {'':8s} | "
+          f"{'exp/s':>8s} | {'':10s} {'':9s} |")
     for name, planner, exp, first, kept, peer_rate, ok in rows:
         r1 = exp / first
-        k = (f"{1e3 * kept:8.1f} {exp / kept:8.0f}" if kept else f"{'-':>8s} {'-':>8s}")
+        k = (f"{1e3 * kept:7.1f} {exp / kept:8.0f}" if kept else f"{'-':>7s} {'-':>8s}")
         k_ratio = f"{exp / kept / peer_rate:9.2f}" if kept else f"{'-':>9s}"
-        print(f"{name:15s} {planner:10s} {exp:10d} | {1e3 * first:8.1f} {r1:8.0f} | {k} | "
-              f"{peer_rate:8.0f} | {r1 / peer_rate:10.2f} {k_ratio}  {ok}")
-    print(f"\ngoal: {GOAL} expansions per second. first: a new graph (edge costs, successor "
-          f"lists and heuristic values built during the search); kept: the same search again "
-          f"on that graph; peer: flat arrays, every table filled before its timed search.")
-    print("\nwhere the first search's time goes (share of its time; edge costs include the "
-          "footprint's collision check, whose share of them is given)")
-    print(f"{'problem':15s} {'planner':10s} {'time [ms]':>9s} {'edge costs':>10s} "
-          f"{'(footprint)':>11s} {'succ. lists':>11s} {'heuristic':>9s} {'heap':>6s} "
-          f"{'planner':>8s}")
-    for name, planner, total, parts in shares:
-        sec = dict(parts.seconds)
-        sec["heap"] = parts.heap_seconds()
-        rest = total - sum(sec.values())
-        pct = {k: 100 * v / total for k, v in sec.items()}
-        print(f"{name:15s} {planner:10s} {1e3 * total:9.1f} {pct['edge costs']:9.0f}% "
-              f"{100 * parts.footprint_share():10.0f}% {pct['successor lists']:10.0f}% "
-              f"{pct['heuristic']:8.0f}% {pct['heap']:5.0f}% {100 * rest / total:7.0f}%")
+        mark = "" if r1 >= GOAL else "  < goal"
+        print(f"{name:15s} {planner:10s} {exp:10d} | {1e3 * first:7.1f} {r1:8.0f} | {k} | "
+              f"{peer_rate:8.0f} | {r1 / peer_rate:10.2f} {k_ratio} | {ok}{mark}")
+    print(f"\nCPU time of this process, best of the rounds. Goal: {GOAL} expansions per "
+          f"second. first: a new graph (edge costs, successor lists and heuristic values are "
+          f"built during the search); kept: the same search again on that graph; peer: flat "
+          f"arrays, every table filled before its timed search. The repair row is AD*'s "
+          f"repair against the peer from scratch on the new map.")
+    print("\nWhere the first search's time goes (shares of its wall time, medians of the "
+          "rounds; the footprint's collision check is the given share of the edge costs)")
+    print(f"{'problem':15s} {'planner':10s} {'edge costs':>10s} {'(footprint)':>11s} "
+          f"{'succ. lists':>11s} {'heuristic':>9s} {'heap':>6s} {'planner':>8s}")
+    for name, planner, runs in shares:
+        pct = {k: [] for k in ("edge costs", "successor lists", "heuristic", "heap",
+                               "planner")}
+        fp = []
+        for parts in runs:
+            sec = dict(parts.seconds)
+            sec["heap"] = parts.heap_seconds()
+            sec["planner"] = max(0.0, parts.total - sum(sec.values()))
+            for key, v in sec.items():
+                pct[key].append(100 * v / parts.total)
+            fp.append(100 * parts.footprint_share())
+        m = {key: float(np.median(v)) for key, v in pct.items()}
+        print(f"{name:15s} {planner:10s} {m['edge costs']:9.0f}% "
+              f"{float(np.median(fp)):10.0f}% {m['successor lists']:10.0f}% "
+              f"{m['heuristic']:8.0f}% {m['heap']:5.0f}% {m['planner']:7.0f}%")
 
 
 def profile():
@@ -457,7 +494,7 @@ def profile():
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--rounds", type=int, default=3, help="rounds per planner (median)")
+    parser.add_argument("--rounds", type=int, default=3, help="rounds per planner")
     parser.add_argument("--profile", action="store_true", help="cProfile A* and AD*")
     args = parser.parse_args()
     rows, shares = [], []

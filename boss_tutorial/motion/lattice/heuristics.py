@@ -119,33 +119,36 @@ class GridDijkstra:
         straight, diagonal = steps
         self.neighbours = [(dy * row + dx, diagonal if dx and dy else straight)
                            for dx, dy in _NEIGHBOURS]
-        self.dist = {source: 0}
-        self.done = set()
+        # per cell of the padded grid, flat: the best distance so far and whether it is
+        # settled (final)
+        self.dist = [INF] * len(mult)
+        self.dist[source] = 0
+        self.done = bytearray(len(mult))
         self.OPEN = [(0, source)] if mult[source] != INF else []
         self.settled = 0
 
     def distance(self, cell: int):
         """The grid cost between the source and ``cell`` (``inf`` if unreachable)."""
-        if cell in self.done:
+        if self.done[cell]:
             return self.dist[cell]
         mult, dist, done, OPEN = self.mult, self.dist, self.done, self.OPEN
         neighbours = self.neighbours
         pop, push, floor = heapq.heappop, heapq.heappush, math.floor
         while OPEN:
             d, c = pop(OPEN)
-            if c in done:
+            if done[c]:
                 continue
-            done.add(c)
+            done[c] = 1
             self.settled += 1
             mc = mult[c]
             for off, s in neighbours:
                 q = c + off
                 mq = mult[q]
-                if mq == INF or q in done:
+                if mq == INF or done[q]:
                     continue
                 m = mc if mc > mq else mq
                 nd = d + (s if m == 1.0 else floor(s * m))
-                if nd < dist.get(q, INF):
+                if nd < dist[q]:
                     dist[q] = nd
                     push(OPEN, (nd, q))
             if c == cell:

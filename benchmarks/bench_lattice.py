@@ -29,10 +29,11 @@ time goes:
 * heap: the run's pushes and pops replayed alone on a fresh heap;
 * planner: the rest (the search loop, g / rhs / key bookkeeping).
 
-The parts are timed with thin wrappers in a second first-run (the wrappers cost about a
-microsecond a call, so the parts are slight over-estimates); the shares are of the
-unwrapped total. Times are medians over ``--rounds`` rounds; the machine is shared, so
-read the ratios rather than the absolute rates.
+The rates are CPU time of this process (``time.process_time``), the best of ``--rounds``
+rounds: the machine is shared, so read the ratios rather than the absolute rates. The
+parts are timed with thin wrappers in separate first runs (a wrapper costs a fraction of
+a microsecond a call, so the parts are slight over-estimates); each share is of that
+run's own wall time, the median of the rounds.
 
 Run: ``PYTHONPATH=. python benchmarks/bench_lattice.py [--rounds N] [--profile]``.
 """
@@ -319,7 +320,7 @@ class Parts:
 
     def footprint_share(self) -> float:
         """The share of the edge-cost tables that is the footprint's collision check:
-        the same blocks priced again with and without it."""
+        the same blocks priced again with and without it (best of five each)."""
         with_fp = without = 0.0
         for graph, iy, k, inward in self.tile_calls:
             specs = (graph._in if inward else graph._out)[k]
@@ -327,12 +328,14 @@ class Parts:
             y0 = t * graph_module.TILE_ROWS
             y1 = min(graph.height, y0 + graph_module.TILE_ROWS)
             lo, n = (y0 + graph.pad) * graph.pw, (y1 - y0) * graph.pw
-            t0 = time.perf_counter()
-            graph._costs(lo, n, specs)
-            t1 = time.perf_counter()
-            graph._costs(lo, n, [(c, [], b) for c, _, b in specs])
-            t2 = time.perf_counter()
-            with_fp, without = with_fp + t1 - t0, without + t2 - t1
+            bare = [(c, [], b) for c, _, b in specs]
+            best = [INF, INF]
+            for _ in range(5):   # the best of five: the machine is shared
+                for i, sp in enumerate((specs, bare)):
+                    t0 = time.perf_counter()
+                    graph._costs(lo, n, sp)
+                    best[i] = min(best[i], time.perf_counter() - t0)
+            with_fp, without = with_fp + best[0], without + best[1]
         return max(0.0, 1.0 - without / with_fp) if with_fp > 0 else 0.0
 
 

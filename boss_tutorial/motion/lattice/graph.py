@@ -253,10 +253,6 @@ class LatticeGraph:
         self._named.add(i)
         return i
 
-    def _id(self, c: tuple) -> int:
-        ix, iy, ith, iv = c
-        return ((iy * self.width + ix) * self.lattice.num_headings + ith) * 3 + iv
-
     def generated(self) -> set:
         """The ids a planner can have seen: those handed out by :meth:`state` and
         :meth:`snap` and those in the successor and predecessor lists built so far."""
@@ -317,12 +313,20 @@ class LatticeGraph:
     # -- edges --------------------------------------------------------------------------
     def _map_cost(self, base: int, p: Primitive, mult=None, lethal=None) -> float:
         """``ceil(base_cost * m)`` of primitive ``p`` from flat padded cell ``base``."""
+        c = self._map_costs(np.array([base]), p, mult, lethal)[0]
+        return INF if c == INF else int(c)
+
+    def _map_costs(self, bases, p: Primitive, mult=None, lethal=None) -> np.ndarray:
+        """:meth:`_map_cost` from every flat padded cell of the array ``bases`` at once
+        (floats, ``inf`` where there is no edge)."""
         mult = self._mult if mult is None else mult
         lethal = self._lethal if lethal is None else lethal
-        m = float(mult[base + self._center_flat[p.index]].max())
-        if m == INF or lethal[base + self._fp_flat[p.index]].any():
-            return INF
-        return p.base_cost if m == 1.0 else math.ceil(p.base_cost * m - 1e-9)
+        m = mult[bases[:, None] + self._center_flat[p.index][None, :]].max(axis=1)
+        hit = np.isinf(m) | lethal[bases[:, None] + self._fp_flat[p.index][None, :]].any(axis=1)
+        with np.errstate(invalid="ignore"):
+            c = np.where(m == 1.0, float(p.base_cost), np.ceil(p.base_cost * m - 1e-9))
+        c[hit] = INF
+        return c
 
     def successors(self, s: int):
         """Pairs ``(s2, cost)``: every primitive from ``s`` whose cost is finite, to the
@@ -637,33 +641,39 @@ class LatticeGraph:
         if numbered:
             c = np.array([self.coords[i] for i in numbered], dtype=np.intp)
             seen[c[:, 1], c[:, 0], c[:, 2]] = True
+        w, n, pad, pw = self.width, lat.num_headings, self.pad, self.pw
         for p in lat.primitives:
-            offs = np.unique(np.concatenate([p.center_cells, p.footprint_cells]), axis=0)
+            offs = np.concatenate([p.center_cells, p.footprint_cells])
             sx = (cx[:, None] - offs[None, :, 0]).ravel()
             sy = (cy[:, None] - offs[None, :, 1]).ravel()
-            ok = (sx >= 0) & (sx < self.width) & (sy >= 0) & (sy < self.height)
+            ok = (sx >= 0) & (sx < w) & (sy >= 0) & (sy < self.height)
             sx, sy = sx[ok], sy[ok]
             ex, ey = sx + p.dx, sy + p.dy
-            inside = (ex >= 0) & (ex < self.width) & (ey >= 0) & (ey < self.height)
+            inside = (ex >= 0) & (ex < w) & (ey >= 0) & (ey < self.height)
             hit = seen[sy, sx, p.start_heading]
             hit[inside] |= seen[ey[inside], ex[inside], p.end_heading]
             if not hit.any():
                 continue
-            starts = np.unique(np.stack([sx[hit], sy[hit]], axis=1), axis=0)
-            for ix, iy in starts.tolist():
-                base = self.flat(ix, iy)
-                old = self._map_cost(base, p, old_mult, old_lethal)
-                new = self._map_cost(base, p)
-                if old == new:
-                    continue
-                q = (ix + p.dx, iy + p.dy, p.end_heading)
+            cells = np.unique(sy[hit] * w + sx[hit])      # each start cell once
+            iy, ix = np.divmod(cells, w)
+            bases = (iy + pad) * pw + ix + pad
+            # the primitive's old and new cost from every such cell, in bulk
+            old = self._map_costs(bases, p, old_mult, old_lethal)
+            new = self._map_costs(bases, p)
+            moved = old != new
+            for cell, c_old, c_new in zip(cells[moved].tolist(), old[moved].tolist(),
+                                          new[moved].tolist()):
+                c_old = INF if c_old == INF else int(c_old)
+                c_new = INF if c_new == INF else int(c_new)
+                ux, uy = cell % w, cell // w
+                u0 = ((uy * w + ux) * n + p.start_heading) * 3
+                v0 = (((uy + p.dy) * w + ux + p.dx) * n + p.end_heading) * 3
                 for iv in (FORWARD, REVERSE):
-                    u = (ix, iy, p.start_heading, iv)
                     extra = penalty if iv != p.direction else 0
-                    for v in (q + (p.direction,), q + (STOPPED,)):
-                        iu, iv_ = self._id(u), self._id(v)
-                        if iu in numbered or iv_ in numbered:
-                            changes.append(EdgeChange(iu, iv_, old + extra, new + extra))
+                    for v in (v0 + p.direction, v0 + STOPPED):
+                        if u0 + iv in numbered or v in numbered:
+                            changes.append(EdgeChange(u0 + iv, v, c_old + extra,
+                                                      c_new + extra))
         # keep the cost tables of blocks far from the change, and the lists of every
         # state none of whose edges changed
         near = self.pad + 1

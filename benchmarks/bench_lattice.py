@@ -32,8 +32,8 @@ time goes:
 The rates are CPU time of this process (``time.process_time``), the best of ``--rounds``
 rounds: the machine is shared, so read the ratios rather than the absolute rates. The
 parts are timed with thin wrappers in separate first runs (a wrapper costs a fraction of
-a microsecond a call, so the parts are slight over-estimates); each share is of that
-run's own wall time, the median of the rounds.
+a microsecond a call, so the parts are slight over-estimates); each share is a part's
+best time over the rounds against the best total of those runs.
 
 Run: ``PYTHONPATH=. python benchmarks/bench_lattice.py [--rounds N] [--profile]``.
 """
@@ -462,25 +462,26 @@ def report(rows, shares):
           f"built during the search); kept: the same search again on that graph; peer: flat "
           f"arrays, every table filled before its timed search. The repair row is AD*'s "
           f"repair against the peer from scratch on the new map.")
-    print("\nWhere the first search's time goes (shares of its wall time, medians of the "
-          "rounds; the footprint's collision check is the given share of the edge costs)")
+    print("\nWhere the first search's time goes (each part's best time over the rounds, as a "
+          "share of the best total; the footprint's collision check is the given share of the "
+          "edge costs)")
     print(f"{'problem':15s} {'planner':10s} {'edge costs':>10s} {'(footprint)':>11s} "
           f"{'succ. lists':>11s} {'heuristic':>9s} {'heap':>6s} {'planner':>8s}")
     for name, planner, runs in shares:
-        pct = {k: [] for k in ("edge costs", "successor lists", "heuristic", "heap",
-                               "planner")}
-        fp = []
+        # each part's best (smallest) time over the rounds against the best total: a
+        # round that was preempted inflates one part, not the share
+        best = {key: INF for key in ("edge costs", "successor lists", "heuristic", "heap")}
+        total = min(parts.total for parts in runs)
         for parts in runs:
-            sec = dict(parts.seconds)
-            sec["heap"] = parts.heap_seconds()
-            sec["planner"] = max(0.0, parts.total - sum(sec.values()))
+            sec = dict(parts.seconds, heap=parts.heap_seconds())
             for key, v in sec.items():
-                pct[key].append(100 * v / parts.total)
-            fp.append(100 * parts.footprint_share())
-        m = {key: float(np.median(v)) for key, v in pct.items()}
-        print(f"{name:15s} {planner:10s} {m['edge costs']:9.0f}% "
-              f"{float(np.median(fp)):10.0f}% {m['successor lists']:10.0f}% "
-              f"{m['heuristic']:8.0f}% {m['heap']:5.0f}% {m['planner']:7.0f}%")
+                best[key] = min(best[key], v)
+        best["planner"] = max(0.0, total - sum(best.values()))
+        m = {key: 100 * v / total for key, v in best.items()}
+        fp = float(np.median([100 * parts.footprint_share() for parts in runs]))
+        print(f"{name:15s} {planner:10s} {m['edge costs']:9.0f}% {fp:10.0f}% "
+              f"{m['successor lists']:10.0f}% {m['heuristic']:8.0f}% {m['heap']:5.0f}% "
+              f"{m['planner']:7.0f}%")
 
 
 def profile():

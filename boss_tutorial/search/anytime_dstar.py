@@ -47,9 +47,11 @@ minimum over all successors; when s is expanded as over-consistent only g(s) fel
 its predecessors that minimum is ``min(rhs(s'), c(s', s) + g(s))``, and a predecessor whose
 rhs does not change needs nothing at all; after an under-consistent expansion only the
 predecessors whose rhs came through s (``rhs(s') = c(s', s) + g_old(s)``) rescan their
-successors. The answers are the paper's; the work per expansion falls from a rescan of
-every predecessor's successors (64 edge reads on a grid, 104 on the lattice) to one read
-per predecessor.
+successors. Edge changes follow the same rule (:meth:`AnytimeDStar.update_edges`): a
+cheaper edge (u, v) gives ``min(rhs(u), c + g(v))``, a dearer one a rescan only where
+rhs(u) came through it. The answers are the paper's; the work per expansion falls from a
+rescan of every predecessor's successors (64 edge reads on a grid, 104 on the lattice) to
+one read per predecessor.
 
 Exact keys. Costs are integers (:mod:`.costs`) and so is every key: epsilon is stored as
 an exact fraction ``p / q`` (``epsilon=2.5`` is 5/2) and the first key component is

@@ -14,11 +14,12 @@ the motion's direction differs from the state's.
 
 Speed: edge costs are computed in bulk with numpy, for the primitives of one heading over
 a block of ``TILE_ROWS`` map rows at a time, when the search first needs that heading in
-that block (a primitive's footprint is checked with one subtraction of prefix counts per
-row of its swept cells); each state's successor and predecessor lists are built once from
-them and kept until the map changes. The heuristic's tables are built per fixed end
-(:meth:`LatticeGraph.heuristic_to` for A*'s goal, :meth:`LatticeGraph.heuristic_from` for
-AD*'s start) before the search, and each value is kept.
+that block (a primitive's footprint is checked with one slice of a precomputed "any
+obstacle in the next L cells" map per row of its swept cells); each state's successor
+and predecessor lists are built once from them and kept until the map changes. The
+heuristic's tables are built per fixed end (:meth:`LatticeGraph.heuristic_to` for A*'s
+goal, :meth:`LatticeGraph.heuristic_from` for AD*'s start) before the search, and each
+value is kept.
 """
 
 from __future__ import annotations
@@ -121,6 +122,8 @@ class LatticeGraph:
             specs[pw] = ([[self._spec(p, 0) for p in ps] for ps in lattice.by_start],
                          [[self._spec(p, 1) for p in ps] for ps in lattice.by_end])
         self._out, self._in = specs[pw]
+        self._run_lengths = sorted({o1 - o0 + 1 for spec in (self._out, self._in)
+                                    for ps in spec for _, runs, _ in ps for o0, o1 in runs})
 
         self.coords = StateCoords(self.width, self.height, lattice.num_headings)
         # id offset of each primitive's end state (before its velocity class is added)
@@ -171,9 +174,13 @@ class LatticeGraph:
         lethal = np.isinf((obstacles if obstacles is not None else costmap).cost)
         self._mult = self._padded(costmap.cost.astype(float), INF)
         self._lethal = self._padded(lethal, True)
-        # prefix counts of lethal cells: a run of footprint cells in a row hits an
-        # obstacle iff the count over it is positive (one subtraction per run)
-        self._lethal_prefix = np.concatenate([[0], np.cumsum(self._lethal, dtype=np.int64)])
+        # a run of L footprint cells in a row hits an obstacle iff the count of lethal
+        # cells over it is positive: from prefix counts, once per map and run length L,
+        # window[L][b] says whether the L cells from flat cell b hold one (one slice and
+        # one "or" per run in _costs)
+        prefix = np.concatenate([[0], np.cumsum(self._lethal, dtype=np.int64)])
+        self._lethal_window = {length: prefix[length:] > prefix[:-length]
+                               for length in self._run_lengths}
         self._mult_list = None            # h_2D's copy of _mult as a list, made on demand
         self._tiles: dict = {}
         self._tiles_in: dict = {}
@@ -210,7 +217,7 @@ class LatticeGraph:
     def _costs(self, lo: int, n: int, specs) -> np.ndarray:
         """Map costs (``_map_cost``, -1 for ``inf``) of the primitives ``specs`` from the
         ``n`` flat cells from ``lo`` on, computed with numpy: an array (n, len(specs))."""
-        mult, prefix = self._mult, self._lethal_prefix
+        mult, window = self._mult, self._lethal_window
         out = np.empty((len(specs), n), dtype=np.int64)
         with np.errstate(invalid="ignore"):
             for i, (centers, runs, base) in enumerate(specs):
@@ -219,7 +226,7 @@ class LatticeGraph:
                     np.maximum(m, mult[lo + o:lo + o + n], out=m)
                 hit = np.isinf(m)
                 for o0, o1 in runs:
-                    hit |= prefix[lo + o1 + 1:lo + o1 + 1 + n] > prefix[lo + o0:lo + o0 + n]
+                    hit |= window[o1 - o0 + 1][lo + o0:lo + o0 + n]
                 c = np.where(m == 1.0, float(base), np.ceil(base * m - 1e-9))
                 c[hit] = -1
                 out[i] = c

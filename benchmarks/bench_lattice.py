@@ -498,7 +498,7 @@ def profile():
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--rounds", type=int, default=3, help="rounds per planner")
+    parser.add_argument("--rounds", type=int, default=5, help="rounds per planner")
     parser.add_argument("--profile", action="store_true", help="cProfile A* and AD*")
     args = parser.parse_args()
     rows, shares = [], []

@@ -47,9 +47,11 @@ minimum over all successors; when s is expanded as over-consistent only g(s) fel
 its predecessors that minimum is ``min(rhs(s'), c(s', s) + g(s))``, and a predecessor whose
 rhs does not change needs nothing at all; after an under-consistent expansion only the
 predecessors whose rhs came through s (``rhs(s') = c(s', s) + g_old(s)``) rescan their
-successors. The answers are the paper's; the work per expansion falls from a rescan of
-every predecessor's successors (64 edge reads on a grid, 104 on the lattice) to one read
-per predecessor.
+successors. Edge changes follow the same rule (:meth:`AnytimeDStar.update_edges`): a
+cheaper edge (u, v) gives ``min(rhs(u), c + g(v))``, a dearer one a rescan only where
+rhs(u) came through it. The answers are the paper's; the work per expansion falls from a
+rescan of every predecessor's successors (64 edge reads on a grid, 104 on the lattice) to
+one read per predecessor.
 
 Exact keys. Costs are integers (:mod:`.costs`) and so is every key: epsilon is stored as
 an exact fraction ``p / q`` (``epsilon=2.5`` is 5/2) and the first key component is
@@ -263,6 +265,7 @@ class AnytimeDStar:
         self.INCONS: set = set()
         self.path: list = []
         self.set_epsilon(self.epsilon0)
+        self.prepare_heuristic()
         key = self.key(self.goal)
         self.OPEN.push(self.goal, key)
         # bookkeeping of the main loop (see plan())
@@ -279,6 +282,14 @@ class AnytimeDStar:
     def h(self, s) -> int:
         """h(s_start, s): the heuristic from the robot to ``s`` (a backward search)."""
         return self.graph.heuristic(self.start, s)
+
+    def prepare_heuristic(self) -> None:
+        """Tell a graph that keeps per-state heuristic tables (the lattice's
+        ``heuristic_from``) that s_start is the fixed end, so that it builds them now,
+        outside the search, and not for the goal (A*'s end). Other graphs need nothing."""
+        heuristic_from = getattr(self.graph, "heuristic_from", None)
+        if heuristic_from is not None:
+            heuristic_from(self.start)
 
     def key(self, s) -> tuple:
         """key(s), scaled by ``eps_den``: exact integers, ordered like the paper's keys.
@@ -470,6 +481,7 @@ class AnytimeDStar:
             return
         self.start = s
         self._pending = True
+        self.prepare_heuristic()
         if self.trace is not None:
             self.trace.record("start_moved", s)
 
@@ -482,8 +494,12 @@ class AnytimeDStar:
         """Tell AD* that edge costs changed (the graph already has the new costs).
 
         For every changed directed edge (u, v), UpdateState(u): the source's rhs is what
-        depends on c(u, v) (design choices §6.5, point 9). Then the
-        significant-change rule: if it fires, epsilon goes back to its initial value
+        depends on c(u, v) (design choices §6.5, point 9). As in D* Lite's optimised
+        version, rhs(u) is updated incrementally: an edge that got cheaper gives
+        ``rhs(u) = min(rhs(u), c_new + g(v))``, no rescan; one that got dearer needs the
+        minimum over u's successors only if rhs(u) came through it
+        (``rhs(u) == c_old + g(v)``); a u whose rhs does not change needs nothing. Then
+        the significant-change rule: if it fires, epsilon goes back to its initial value
         (``on_significant="raise_epsilon"``) or the search restarts from scratch
         (``"replan"``); otherwise the next episode lowers epsilon as usual.
 
@@ -514,11 +530,20 @@ class AnytimeDStar:
         if significant and self.on_significant == "replan":
             self._restart()
             return
-        done = set()
-        for u, _, _, _ in changed:
-            if u not in done:
-                done.add(u)
-                self.update_state(u)
+        g, rhs = self.g, self.rhs
+        for u, v, old, new in changed:
+            if u == self.goal:
+                continue                       # rhs(s_goal) = 0 whatever its edges cost
+            rhs_u = rhs.get(u, INF)
+            if new < old:                      # cheaper: a new candidate for the minimum
+                value = new + g.get(v, INF)
+                if value < rhs_u:
+                    rhs[u] = value
+                    if recording:
+                        self.trace.record("set_rhs", u, value=value)
+                    self.update_state(u, rhs_is_current=True)
+            elif rhs_u != INF and rhs_u == old + g.get(v, INF):
+                self.update_state(u)           # dearer, and rhs(u) came through it
         self._pending = True
         if significant:
             if self.epsilon0 > Fraction(self.eps_num, self.eps_den):

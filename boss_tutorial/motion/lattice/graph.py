@@ -12,11 +12,14 @@ included: SBPL's rule that keeps the 2-D heuristic consistent), infinite if one 
 lethal or a footprint cell is an obstacle, ``penalty`` the lattice's switch penalty when
 the motion's direction differs from the state's.
 
-Speed: edge costs are computed in bulk with numpy, for every primitive over a block of
-``TILE_ROWS`` map rows at a time, when the search first enters the block (a primitive's
-footprint is checked with one subtraction of prefix counts per row of its swept cells);
-each state's successor and predecessor lists are built once from them and kept until the
-map changes.
+Speed: edge costs are computed in bulk with numpy, for the primitives of one heading over
+a block of ``TILE_ROWS`` map rows at a time, when the search first needs that heading in
+that block (a primitive's footprint is checked with one slice of a precomputed "any
+obstacle in the next L cells" map per row of its swept cells); each state's successor
+and predecessor lists are built once from them and kept until the map changes. The
+heuristic's tables are built per fixed end (:meth:`LatticeGraph.heuristic_to` for A*'s
+goal, :meth:`LatticeGraph.heuristic_from` for AD*'s start) before the search, and each
+value is kept.
 """
 
 from __future__ import annotations
@@ -119,6 +122,8 @@ class LatticeGraph:
             specs[pw] = ([[self._spec(p, 0) for p in ps] for ps in lattice.by_start],
                          [[self._spec(p, 1) for p in ps] for ps in lattice.by_end])
         self._out, self._in = specs[pw]
+        self._run_lengths = sorted({o1 - o0 + 1 for spec in (self._out, self._in)
+                                    for ps in spec for _, runs, _ in ps for o0, o1 in runs})
 
         self.coords = StateCoords(self.width, self.height, lattice.num_headings)
         # id offset of each primitive's end state (before its velocity class is added)
@@ -169,40 +174,50 @@ class LatticeGraph:
         lethal = np.isinf((obstacles if obstacles is not None else costmap).cost)
         self._mult = self._padded(costmap.cost.astype(float), INF)
         self._lethal = self._padded(lethal, True)
-        # prefix counts of lethal cells: a run of footprint cells in a row hits an
-        # obstacle iff the count over it is positive (one subtraction per run)
-        self._lethal_prefix = np.concatenate([[0], np.cumsum(self._lethal, dtype=np.int64)])
+        # a run of L footprint cells in a row hits an obstacle iff the count of lethal
+        # cells over it is positive: from prefix counts, once per map and run length L,
+        # window[L][b] says whether the L cells from flat cell b hold one (one slice and
+        # one "or" per run in _costs)
+        prefix = np.concatenate([[0], np.cumsum(self._lethal, dtype=np.int64)])
+        self._lethal_window = {length: prefix[length:] > prefix[:-length]
+                               for length in self._run_lengths}
         self._mult_list = None            # h_2D's copy of _mult as a list, made on demand
         self._tiles: dict = {}
         self._tiles_in: dict = {}
         self._succ: dict = {}
         self._pred: dict = {}
+        # h_2D depends on the map: its searches and every kept value go; the fixed ends
+        # (_h_ref) and the h_FS grids (free space: no map) stay
         self._h2d: dict = {}
-        self._h_ref = (None, None)
         self._h_to: dict = {}
         self._h_from: dict = {}
-        self._fs_grids: dict = {}
+        self._to_fn = self._from_fn = None   # the fixed ends' h functions, made on demand
+        if not hasattr(self, "_fs_grids"):
+            self._h_ref = (None, None)
+            self._fs_grids: dict = {}
 
     # -- edge costs in bulk ----------------------------------------------------------------
-    def _tile(self, iy: int, inward: bool = False):
-        """The cost table of the block of ``TILE_ROWS`` map rows holding row ``iy``, built
-        on first use: ``(lo, table)``, ``table[k][b - lo]`` the map costs (-1 for none)
-        of heading ``k``'s primitives from flat cell ``b`` or, ``inward``, of the
-        primitives that end in ``b`` with heading ``k``."""
+    def _tile(self, iy: int, k: int, inward: bool = False):
+        """The cost table of heading ``k`` over the block of ``TILE_ROWS`` map rows
+        holding row ``iy``, built on first use: ``(lo, table)``, ``table[b - lo]`` the map
+        costs (-1 for none) of heading ``k``'s primitives from flat cell ``b`` or,
+        ``inward``, of the primitives that end in ``b`` with heading ``k``. (Per heading:
+        a backward search reads few successor lists, and a search that stays in a few
+        headings of a block pays only for those.)"""
         t = iy // TILE_ROWS
         tiles = self._tiles_in if inward else self._tiles
-        tile = tiles.get(t)
+        tile = tiles.get((t, k))
         if tile is None:
             y0, y1 = t * TILE_ROWS, min(self.height, (t + 1) * TILE_ROWS)
             lo, n = (y0 + self.pad) * self.pw, (y1 - y0) * self.pw
-            tile = tiles[t] = (lo, [self._costs(lo, n, spec)
-                                    for spec in (self._in if inward else self._out)])
+            tile = tiles[(t, k)] = (lo, self._costs(lo, n, (self._in if inward else
+                                                            self._out)[k]))
         return tile
 
     def _costs(self, lo: int, n: int, specs) -> np.ndarray:
         """Map costs (``_map_cost``, -1 for ``inf``) of the primitives ``specs`` from the
         ``n`` flat cells from ``lo`` on, computed with numpy: an array (n, len(specs))."""
-        mult, prefix = self._mult, self._lethal_prefix
+        mult, window = self._mult, self._lethal_window
         out = np.empty((len(specs), n), dtype=np.int64)
         with np.errstate(invalid="ignore"):
             for i, (centers, runs, base) in enumerate(specs):
@@ -211,7 +226,7 @@ class LatticeGraph:
                     np.maximum(m, mult[lo + o:lo + o + n], out=m)
                 hit = np.isinf(m)
                 for o0, o1 in runs:
-                    hit |= prefix[lo + o1 + 1:lo + o1 + 1 + n] > prefix[lo + o0:lo + o0 + n]
+                    hit |= window[o1 - o0 + 1][lo + o0:lo + o0 + n]
                 c = np.where(m == 1.0, float(base), np.ceil(base * m - 1e-9))
                 c[hit] = -1
                 out[i] = c
@@ -244,10 +259,6 @@ class LatticeGraph:
         i = ((int(iy) * self.width + int(ix)) * n + int(itheta)) * 3 + int(iv)
         self._named.add(i)
         return i
-
-    def _id(self, c: tuple) -> int:
-        ix, iy, ith, iv = c
-        return ((iy * self.width + ix) * self.lattice.num_headings + ith) * 3 + iv
 
     def generated(self) -> set:
         """The ids a planner can have seen: those handed out by :meth:`state` and
@@ -309,12 +320,20 @@ class LatticeGraph:
     # -- edges --------------------------------------------------------------------------
     def _map_cost(self, base: int, p: Primitive, mult=None, lethal=None) -> float:
         """``ceil(base_cost * m)`` of primitive ``p`` from flat padded cell ``base``."""
+        c = self._map_costs(np.array([base]), p, mult, lethal)[0]
+        return INF if c == INF else int(c)
+
+    def _map_costs(self, bases, p: Primitive, mult=None, lethal=None) -> np.ndarray:
+        """:meth:`_map_cost` from every flat padded cell of the array ``bases`` at once
+        (floats, ``inf`` where there is no edge)."""
         mult = self._mult if mult is None else mult
         lethal = self._lethal if lethal is None else lethal
-        m = float(mult[base + self._center_flat[p.index]].max())
-        if m == INF or lethal[base + self._fp_flat[p.index]].any():
-            return INF
-        return p.base_cost if m == 1.0 else math.ceil(p.base_cost * m - 1e-9)
+        m = mult[bases[:, None] + self._center_flat[p.index][None, :]].max(axis=1)
+        hit = np.isinf(m) | lethal[bases[:, None] + self._fp_flat[p.index][None, :]].any(axis=1)
+        with np.errstate(invalid="ignore"):
+            c = np.where(m == 1.0, float(p.base_cost), np.ceil(p.base_cost * m - 1e-9))
+        c[hit] = INF
+        return c
 
     def successors(self, s: int):
         """Pairs ``(s2, cost)``: every primitive from ``s`` whose cost is finite, to the
@@ -327,11 +346,11 @@ class LatticeGraph:
         if iv != STOPPED:
             rest, ith = divmod(s // 3, self.lattice.num_headings)
             iy, ix = divmod(rest, self.width)
-            lo, costs = self._tiles.get(iy // TILE_ROWS) or self._tile(iy)
+            lo, costs = self._tiles.get((iy // TILE_ROWS, ith)) or self._tile(iy, ith)
             penalty = self.lattice.switch_penalty
             base = s - iv
             cell = (iy + self.pad) * self.pw + ix + self.pad - lo
-            for (offset, d), c in zip(self._out_moves[ith], costs[ith][cell].tolist()):
+            for (offset, d), c in zip(self._out_moves[ith], costs[cell].tolist()):
                 if c < 0:     # no edge: a lethal cell, an obstacle or the map's edge
                     continue
                 if d != iv:
@@ -351,11 +370,12 @@ class LatticeGraph:
         rest, qth = divmod(s // 3, self.lattice.num_headings)
         qy, qx = divmod(rest, self.width)
         penalty = self.lattice.switch_penalty
-        lo, costs = self._tiles_in.get(qy // TILE_ROWS) or self._tile(qy, inward=True)
+        lo, costs = (self._tiles_in.get((qy // TILE_ROWS, qth))
+                     or self._tile(qy, qth, inward=True))
         base = s - qv
         out = []
         cell = (qy + self.pad) * self.pw + qx + self.pad - lo
-        for (offset, d), c in zip(self._in_moves[qth], costs[qth][cell].tolist()):
+        for (offset, d), c in zip(self._in_moves[qth], costs[cell].tolist()):
             if c < 0 or (qv != STOPPED and d != qv):
                 continue
             out.append((base - offset + FORWARD, c + (penalty if d != FORWARD else 0)))
@@ -436,27 +456,40 @@ class LatticeGraph:
         """Free-space lower bound of the cost from ``a`` to ``b`` (see Lattice.h_fs)."""
         return self.lattice.h_fs(self.coords[a], self.coords[b])
 
-    def _h(self, a: int, b: int, ref: int):
-        """h(a, b) computed, ``ref`` (``a`` or ``b``) being the end that stays fixed."""
+    def _h_function(self, ref: int, towards: bool):
+        """h between the fixed end ``ref`` and any state, as a function of the other
+        end's id: ``h(s, ref)`` if ``towards`` else ``h(ref, s)`` (``s != ref``). The
+        fixed end's tables (its h_FS grid, its h_2D search) are looked up once, here."""
         mode = self._heuristic_mode
         if mode == "zero":
-            return 0
-        towards = ref == b
-        other = a if towards else b
-        if mode != "2d":
-            # h_FS of every state at once from the fixed end (numpy), read by id
-            hf = self._fs_grid(ref, towards)[other].item()
-            if mode == "fs":
-                return hf
+            return lambda s: 0
+        # h_FS of every state at once from the fixed end (numpy), read by id
+        h_fs = self._fs_grid(ref, towards).item if mode != "2d" else None
+        if mode == "fs":
+            return h_fs
         # h_2D from the fixed end's grid Dijkstra, read at the other end's cell
-        row = 3 * self.lattice.num_headings
-        pad, pw, w = self.pad, self.pw, self.width
+        row, pad, pw, w = 3 * self.lattice.num_headings, self.pad, self.pw, self.width
         ry, rx = divmod(ref // row, w)
-        oy, ox = divmod(other // row, w)
-        h2 = self._h2d_from((ry + pad) * pw + rx + pad).distance((oy + pad) * pw + ox + pad)
-        if mode == "2d" or h2 == INF:
-            return h2
-        return h2 if h2 > hf else hf
+        distance = self._h2d_from((ry + pad) * pw + rx + pad).distance
+
+        def h(s):
+            oy, ox = divmod(s // row, w)
+            h2 = distance((oy + pad) * pw + ox + pad)
+            if h_fs is None or h2 == INF:
+                return h2
+            hf = h_fs(s)
+            return h2 if h2 > hf else hf
+        return h
+
+    def _fixed_function(self, towards: bool):
+        """The current fixed end's :meth:`_h_function` (made again after a map change)."""
+        if towards:
+            if self._to_fn is None:
+                self._to_fn = self._h_function(self._h_ref[1], True)
+            return self._to_fn
+        if self._from_fn is None:
+            self._from_fn = self._h_function(self._h_ref[0], False)
+        return self._from_fn
 
     def _fs_grid(self, ref: int, towards: bool):
         key = (ref, towards)
@@ -468,12 +501,67 @@ class LatticeGraph:
                 self.lattice, self.coords[ref], towards, self.width, self.height)
         return grid
 
+    def heuristic_to(self, goal: int):
+        """h(s, goal) as a function of one state: A*'s use (see
+        :func:`~boss_tutorial.search.astar.heuristic_towards`).
+
+        The goal becomes the fixed end: its h_FS grid is built here, before the search
+        (a few milliseconds of numpy); h_2D's grid Dijkstra from the goal's cell runs
+        lazily, only as far out as the search reads. Values are kept. The function
+        answers for the map of the moment it was made: ask again after :meth:`update_map`.
+
+        Examples
+        --------
+        >>> from boss_tutorial.motion.lattice import car_lattice
+        >>> from boss_tutorial.world.inflation import Footprint
+        >>> lat = car_lattice(1.0, footprint=Footprint(2.0, 1.0, 0.5, "rear_axle"),
+        ...                   hfs_cap_s=8.0)
+        >>> graph = LatticeGraph(lat, CostMap(np.ones((8, 12))))
+        >>> s, g = graph.state(2, 4, 0, FORWARD), graph.state(8, 4, 0, STOPPED)
+        >>> h = graph.heuristic_to(g)
+        >>> h(s) == graph.heuristic(s, g) == 41580, h(g)
+        (True, 0)
+        """
+        return self._fixed_end(goal, towards=True)
+
+    def heuristic_from(self, start: int):
+        """h(start, s) as a function of one state: AD*'s use (it searches from the goal,
+        its keys need the heuristic from the robot, s_start, to each state).
+
+        The mirror of :meth:`heuristic_to`: the start's h_FS grid is built here, h_2D
+        runs from the start's cell. :class:`~boss_tutorial.search.AnytimeDStar` calls it
+        when it starts and whenever the start moves, so its searches read kept values.
+        """
+        return self._fixed_end(start, towards=False)
+
+    def _fixed_end(self, ref: int, towards: bool):
+        if isinstance(ref, bool) or not isinstance(ref, (int, np.integer)) \
+                or not 0 <= ref < len(self.coords):
+            raise ValueError(f"{'goal' if towards else 'start'} {ref!r} is not a state id "
+                             f"of this lattice graph")
+        ref_a, ref_b = self._h_ref
+        if towards and ref_b != ref:
+            self._h_ref, self._h_to, self._to_fn = (ref_a, ref), {}, None
+        elif not towards and ref_a != ref:
+            self._h_ref, self._h_from, self._from_fn = (ref, ref_b), {}, None
+        compute = self._fixed_function(towards)   # the one-time tables, built now
+        memo = self._h_to if towards else self._h_from
+
+        def h(s):
+            v = memo.get(s)
+            if v is None:
+                v = memo[s] = 0 if s == ref else compute(s)
+            return v
+        return h
+
     def heuristic(self, a: int, b: int):
         """h(a, b): the chosen heuristic, a consistent lower bound of the cost a -> b.
 
-        Each value is computed once per reference state and kept: A* asks for h(s, goal),
-        AD* for h(start, s), so one end stays fixed while the other varies (and h_2D's
-        grid Dijkstra runs from the fixed end's cell).
+        Each value is computed once per fixed end and kept: A* asks for h(s, goal), AD*
+        for h(start, s), so one end stays fixed while the other varies (and h_2D's grid
+        Dijkstra runs from the fixed end's cell). :meth:`heuristic_to` and
+        :meth:`heuristic_from` name the fixed end; a pair with neither end fixed takes
+        ``b`` as the fixed end.
         """
         if a == b:
             return 0
@@ -481,15 +569,16 @@ class LatticeGraph:
         if b == ref_b:
             v = self._h_to.get(a)
             if v is None:
-                v = self._h_to[a] = self._h(a, b, b)
+                v = self._h_to[a] = (self._to_fn or self._fixed_function(True))(a)
             return v
         if a == ref_a:
             v = self._h_from.get(b)
             if v is None:
-                v = self._h_from[b] = self._h(a, b, a)
+                v = self._h_from[b] = (self._from_fn or self._fixed_function(False))(b)
             return v
         self._h_ref, self._h_to, self._h_from = (a, b), {}, {}
-        v = self._h_to[a] = self._h_from[b] = self._h(a, b, b)
+        self._to_fn = self._from_fn = None
+        v = self._h_to[a] = self._fixed_function(True)(a)
         return v
 
     @property
@@ -505,6 +594,7 @@ class LatticeGraph:
             self.lattice.prepare_hfs()
         self._heuristic_mode = mode
         self._h_ref, self._h_to, self._h_from = (None, None), {}, {}
+        self._to_fn = self._from_fn = None
 
     # -- changes of the map ------------------------------------------------------------
     def update_map(self, costmap: CostMap | None = None,
@@ -558,40 +648,46 @@ class LatticeGraph:
         if numbered:
             c = np.array([self.coords[i] for i in numbered], dtype=np.intp)
             seen[c[:, 1], c[:, 0], c[:, 2]] = True
+        w, n, pad, pw = self.width, lat.num_headings, self.pad, self.pw
         for p in lat.primitives:
-            offs = np.unique(np.concatenate([p.center_cells, p.footprint_cells]), axis=0)
+            offs = np.concatenate([p.center_cells, p.footprint_cells])
             sx = (cx[:, None] - offs[None, :, 0]).ravel()
             sy = (cy[:, None] - offs[None, :, 1]).ravel()
-            ok = (sx >= 0) & (sx < self.width) & (sy >= 0) & (sy < self.height)
+            ok = (sx >= 0) & (sx < w) & (sy >= 0) & (sy < self.height)
             sx, sy = sx[ok], sy[ok]
             ex, ey = sx + p.dx, sy + p.dy
-            inside = (ex >= 0) & (ex < self.width) & (ey >= 0) & (ey < self.height)
+            inside = (ex >= 0) & (ex < w) & (ey >= 0) & (ey < self.height)
             hit = seen[sy, sx, p.start_heading]
             hit[inside] |= seen[ey[inside], ex[inside], p.end_heading]
             if not hit.any():
                 continue
-            starts = np.unique(np.stack([sx[hit], sy[hit]], axis=1), axis=0)
-            for ix, iy in starts.tolist():
-                base = self.flat(ix, iy)
-                old = self._map_cost(base, p, old_mult, old_lethal)
-                new = self._map_cost(base, p)
-                if old == new:
-                    continue
-                q = (ix + p.dx, iy + p.dy, p.end_heading)
+            cells = np.unique(sy[hit] * w + sx[hit])      # each start cell once
+            iy, ix = np.divmod(cells, w)
+            bases = (iy + pad) * pw + ix + pad
+            # the primitive's old and new cost from every such cell, in bulk
+            old = self._map_costs(bases, p, old_mult, old_lethal)
+            new = self._map_costs(bases, p)
+            moved = old != new
+            for cell, c_old, c_new in zip(cells[moved].tolist(), old[moved].tolist(),
+                                          new[moved].tolist()):
+                c_old = INF if c_old == INF else int(c_old)
+                c_new = INF if c_new == INF else int(c_new)
+                ux, uy = cell % w, cell // w
+                u0 = ((uy * w + ux) * n + p.start_heading) * 3
+                v0 = (((uy + p.dy) * w + ux + p.dx) * n + p.end_heading) * 3
                 for iv in (FORWARD, REVERSE):
-                    u = (ix, iy, p.start_heading, iv)
                     extra = penalty if iv != p.direction else 0
-                    for v in (q + (p.direction,), q + (STOPPED,)):
-                        iu, iv_ = self._id(u), self._id(v)
-                        if iu in numbered or iv_ in numbered:
-                            changes.append(EdgeChange(iu, iv_, old + extra, new + extra))
+                    for v in (v0 + p.direction, v0 + STOPPED):
+                        if u0 + iv in numbered or v in numbered:
+                            changes.append(EdgeChange(u0 + iv, v, c_old + extra,
+                                                      c_new + extra))
         # keep the cost tables of blocks far from the change, and the lists of every
         # state none of whose edges changed
         near = self.pad + 1
         def far(t):
             return (t + 1) * TILE_ROWS + near <= cy.min() or t * TILE_ROWS - near > cy.max()
-        self._tiles = {t: tile for t, tile in tiles.items() if far(t)}
-        self._tiles_in = {t: tile for t, tile in tiles_in.items() if far(t)}
+        self._tiles = {tk: tile for tk, tile in tiles.items() if far(tk[0])}
+        self._tiles_in = {tk: tile for tk, tile in tiles_in.items() if far(tk[0])}
         for ch in changes:
             succ.pop(ch.u, None)
             pred.pop(ch.v, None)

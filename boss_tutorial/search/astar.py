@@ -34,6 +34,7 @@ import time
 from heapq import heappop, heappush
 
 from .graph import zero_heuristic
+from .keys import KEY_BITS, KEY_LIMIT, pack_key, unpack_key
 from .result import BUDGET_EXHAUSTED, NO_PATH, SOLVED, Iteration, PlanResult
 
 INF = math.inf
@@ -87,11 +88,82 @@ def state_tables(graph, start, goal) -> tuple:
     >>> g["B"], CLOSED["B"]
     (inf, False)
     """
-    n = getattr(graph, "num_states", None)
-    if (isinstance(n, int) and not isinstance(n, bool) and type(start) is int
-            and type(goal) is int and 0 <= start < n and 0 <= goal < n):
+    if _dense(graph, start, goal):
+        n = graph.num_states
         return [INF] * n, [None] * n, bytearray(n)
     return _Table(INF), _Table(None), _Table(False)
+
+
+def _dense(graph, start, goal) -> bool:
+    """Whether ``graph`` numbers its states ``0 .. num_states - 1`` (and start, goal are)."""
+    n = getattr(graph, "num_states", None)
+    return (isinstance(n, int) and not isinstance(n, bool) and type(start) is int
+            and type(goal) is int and 0 <= start < n and 0 <= goal < n)
+
+
+class _Numbering(dict):
+    """State -> id, giving each state the next id when it is first asked for."""
+
+    __slots__ = ("states",)
+
+    def __init__(self):
+        super().__init__()
+        self.states = []  # id -> state
+
+    def __missing__(self, s):
+        i = self[s] = len(self.states)
+        self.states.append(s)
+        return i
+
+
+class NumberedGraph:
+    """Any graph, its states numbered 0, 1, 2, ... as a search first meets them.
+
+    OPEN keeps a state's id in the low bits of one integer (:func:`astar`), so A* searches
+    over small integer ids. A grid has them (``y * width + x``); any other graph (named
+    states, tuples) is searched through this view, which numbers states as SBPL's
+    environments do, when they are first generated. ``states[i]`` is the state of id ``i``.
+
+    Examples
+    --------
+    >>> from boss_tutorial.search import ExplicitGraph
+    >>> view = NumberedGraph(ExplicitGraph([("A", "B", 2), ("A", "C", 5)]))
+    >>> a = view.id["A"]; view.successors(a), view.states
+    ([(1, 2), (2, 5)], ['A', 'B', 'C'])
+    """
+
+    def __init__(self, graph):
+        self.graph = graph
+        self.id = _Numbering()
+        self.states = self.id.states
+
+    def successors(self, i: int) -> list:
+        ID = self.id  # (costs as Python ints: a numpy integer would overflow a packed key)
+        return [(ID[s2], c if type(c) is int else _as_int(c))
+                for s2, c in self.graph.successors(self.states[i])]
+
+    def heuristic_towards(self, h):
+        """The one-state heuristic ``h`` of the graph's states, read on ids."""
+        states = self.states
+        return lambda i: _as_int(h(states[i]))
+
+
+def _as_int(v) -> int:
+    """An integer cost or heuristic value as a Python int (a float rounded down, which
+    keeps an admissible, consistent heuristic so with integer costs)."""
+    return v if type(v) is int else math.floor(v)
+
+
+class _NamedTrace:
+    """Records a trace of a search over ids with the graph's own states."""
+
+    __slots__ = ("trace", "states")
+
+    def __init__(self, trace, states):
+        self.trace, self.states = trace, states
+
+    def record(self, kind, state, **data):
+        self.trace.record(kind, None if state is None else self.states[state], **data)
 
 
 def heuristic_towards(graph, goal, heuristic=None):
@@ -167,17 +239,28 @@ def astar(graph, start, goal, *, heuristic=None, trace=None, max_expansions=None
     validate_endpoints(graph, start, goal)
     check_budget(max_expansions, time_limit)
     h = heuristic_towards(graph, goal, heuristic)
+    view = None
+    if not _dense(graph, start, goal):  # search over ids (see NumberedGraph)
+        view = graph = NumberedGraph(graph)
+        h = view.heuristic_towards(h)
+        start, goal = view.id[start], view.id[goal]
+        if trace is not None:
+            trace = _NamedTrace(trace, view.states)
     successors = graph.successors
     deadline = None if time_limit is None else time.perf_counter() + time_limit
     budget = -1 if max_expansions is None else max_expansions  # -1: expansions never reach it
     recording = trace is not None
 
-    # g, parent and CLOSED: flat arrays indexed by state when the graph numbers its
-    # states 0..n-1 (a grid does), dictionaries for any other hashable states
+    # g, parent and CLOSED: flat arrays indexed by state (0..n-1 on a grid), dictionaries
+    # when the states are numbered as they are met
     g, parent, CLOSED = state_tables(graph, start, goal)
+    # OPEN is a heap of integers: the key (f, -g) packed into one integer (pack_key), with
+    # the state in the lowest id_bits bits. One integer compares much faster than a tuple.
+    id_bits = graph.num_states.bit_length() if view is None else 64  # (ids < 2**64)
+    id_mask = (1 << id_bits) - 1
     g[start] = 0
     h_start = h(start)
-    OPEN = [(h_start, 0, start)]  # entries (f, -g, s): smallest f, then largest g
+    OPEN = [pack_key(h_start, 0) << id_bits | start]
     if recording:
         trace.record("iteration", None, index=0, epsilon=1.0)
         trace.record("set_g", start, value=0)
@@ -186,7 +269,8 @@ def astar(graph, start, goal, *, heuristic=None, trace=None, max_expansions=None
     status = NO_PATH
 
     while OPEN:
-        f, _, s = heappop(OPEN)
+        entry = heappop(OPEN)  # the smallest key: smallest f, then largest g
+        s = entry & id_mask
         if CLOSED[s]:  # a stale entry: s was reached more cheaply and already expanded
             continue
         if expansions == budget or (
@@ -197,8 +281,10 @@ def astar(graph, start, goal, *, heuristic=None, trace=None, max_expansions=None
         CLOSED[s] = True
         expansions += 1
         g_s = g[s]
+        if g_s >= KEY_LIMIT:  # (never on a grid) packed keys are exact only below this
+            raise ValueError(f"g = {g_s} is too large for exact keys (at most 2**63 - 1)")
         if recording:
-            trace.record("expand", s, g=g_s, key=f)
+            trace.record("expand", s, g=g_s, key=unpack_key(entry >> id_bits)[0])
             trace.record("closed_insert", s)
         if s == goal:
             status = SOLVED
@@ -211,13 +297,17 @@ def astar(graph, start, goal, *, heuristic=None, trace=None, max_expansions=None
                 g[s2] = g_new
                 parent[s2] = s
                 f2 = g_new + h(s2)
-                heappush(OPEN, (f2, -g_new, s2))
+                # pack_key(f2, -g_new), written out: a call per push would cost about 10 %.
+                # (Exact while g < 2**63, which every expansion checks.)
+                heappush(OPEN, ((f2 << KEY_BITS) - g_new) << id_bits | s2)
                 if recording:
                     trace.record("set_g", s2, value=g_new)
                     trace.record("open_insert", s2, key=f2)
 
     if status == SOLVED:
         path = reconstruct_path(parent, goal)
+        if view is not None:
+            path, trace = [view.states[i] for i in path], trace and trace.trace
         cost = g[goal]
         if recording:
             trace.record("solution", None, path=path, cost=cost, epsilon=1.0, bound=1.0)

@@ -110,7 +110,9 @@ class GridGraph:
         mask, plain = self._masks(costmap.cost)
         self._mask = bytearray(mask.tobytes())    # one byte per cell: which moves exist
         self._plain = bytearray(plain.tobytes())  # 1 where every edge costs the free price
-        self._priced = {}  # successor lists of the other cells, computed on first use
+        # successor lists of the other cells, computed on first use (None: not yet); a
+        # list indexed by state is a cheaper lookup than a dictionary
+        self._priced = [None] * self.num_states
 
     # -- construction -----------------------------------------------------------------
     @classmethod
@@ -172,7 +174,7 @@ class GridGraph:
         """``(neighbour, cost)`` pairs of the edges leaving ``s`` (do not modify the list)."""
         if self._plain[s]:
             return [(s + off, c) for off, c in self._move_sets[self._mask[s]]]
-        succ = self._priced.get(s)
+        succ = self._priced[s]
         if succ is None:
             succ = self._priced[s] = self._priced_successors(s)
         return succ
@@ -206,11 +208,13 @@ class GridGraph:
         """
         gy, gx = divmod(goal, self.width)
         width, straight, extra = self.width, STRAIGHT_COST, DIAGONAL_COST - STRAIGHT_COST
+        # |x - gx| of every column and |y - gy| of every row, looked up instead of computed
+        DX = [abs(x - gx) for x in range(self.width)]
+        DY = [abs(y - gy) for y in range(self.height)]
 
         def h(s: int) -> int:
-            y, x = divmod(s, width)
-            dx = x - gx if x > gx else gx - x
-            dy = y - gy if y > gy else gy - y
+            dx = DX[s % width]
+            dy = DY[s // width]
             # straight * max + (diagonal - straight) * min, the octile distance
             return straight * dx + extra * dy if dx > dy else straight * dy + extra * dx
         return h
@@ -321,7 +325,7 @@ class GridGraph:
         for u in touched:
             y, x = divmod(u, w)
             self._mask[u], self._plain[u] = self._cell_mask(x, y)
-            self._priced.pop(u, None)
+            self._priced[u] = None
             old, new = dict(before[u]), dict(self.successors(u))
             for v in old.keys() | new.keys():
                 a, b = old.get(v, INF), new.get(v, INF)

@@ -254,3 +254,67 @@ def test_grid_heuristic_to_equals_the_two_argument_heuristic():
     # a heuristic given by the caller wins over the graph's own
     r = astar(grid, 0, 62, heuristic=lambda a, b: 0)
     assert r.cost == astar(grid, 0, 62).cost and r.expansions > astar(grid, 0, 62).expansions
+
+
+class _NumpyCosts:
+    """A grid that numbers its states 0..n-1 but gives numpy integer costs and heuristic
+    values: A*'s packed keys must not shift a numpy int64 (which wraps to garbage)."""
+
+    def __init__(self, grid):
+        self.grid, self.num_states = grid, grid.num_states
+
+    def successors(self, s):
+        return [(v, np.int64(c)) for v, c in self.grid.successors(s)]
+
+    def heuristic(self, a, b):
+        return np.int64(self.grid.heuristic(a, b))
+
+
+@settings(max_examples=30, deadline=None)
+@given(seed=st.integers(0, 10**6), h=st.integers(2, 9), w=st.integers(2, 9))
+def test_numpy_costs_and_float_heuristics_give_the_oracle_cost(seed, h, w):
+    rng = np.random.default_rng(seed)
+    cost = random_costs(rng, h, w)
+    free = np.argwhere(np.isfinite(cost))
+    (sy, sx), (gy, gx) = free[rng.integers(len(free))], free[rng.integers(len(free))]
+    grid = GridGraph(cost)
+    s, g = grid.state(int(sx), int(sy)), grid.state(int(gx), int(gy))
+    expected = nx_cost(nx_grid(cost), s, g)
+    numpy_graph = astar(_NumpyCosts(grid), s, g)
+    halved = astar(grid, s, g, heuristic=lambda a, b: 0.5 * grid.heuristic(a, b))
+    assert numpy_graph.cost == halved.cost == astar(grid, s, g).cost == expected
+
+
+def test_costs_too_large_for_exact_keys_are_refused_not_misordered():
+    graph = ExplicitGraph([("S", "A", 2**62), ("A", "G", 2**62), ("S", "G", 2**63 + 5)])
+    with pytest.raises(ValueError, match="too large for exact keys"):
+        astar(graph, "S", "G")
+    below = ExplicitGraph([("S", "A", 2**62), ("A", "G", 2**62 - 1), ("S", "G", 2**63 - 2)])
+    assert astar(below, "S", "G").path == ["S", "G"]  # below the limit: exact
+
+
+def test_float_costs_are_refused_with_a_clear_message():
+    class Fractional(_NumpyCosts):
+        def successors(self, s):
+            return [(v, c + 0.5) for v, c in self.grid.successors(s)]
+    grid = GridGraph(np.ones((2, 3)))
+    with pytest.raises(ValueError, match="integer costs"):
+        astar(Fractional(grid), 0, 5)
+
+
+def test_named_states_are_searched_through_ids_and_traced_by_name():
+    """A graph of names goes through NumberedGraph: result and trace name its own states,
+    and the expanded set is the dense grid's (with a consistent h it does not depend on
+    how ties are broken)."""
+    grid = GridGraph.from_strings(["......", ".####.", "......", ".#..#."])
+    s, g = grid.state(0, 3), grid.state(5, 0)
+    t_dense, t_named = Trace(), Trace()
+    dense = astar(grid, s, g, trace=t_dense)
+    named = astar(_Renamed(grid), ("cell", s), ("cell", g), trace=t_named)
+    assert named.path == [("cell", v) for v in dense.path] and named.cost == dense.cost
+    assert all(e.state is None or e.state[0] == "cell" for e in t_named.events)
+    expanded = [e.state for e in t_named.events if e.kind == "expand"]
+    assert {v for _, v in expanded} == {e.state for e in t_dense.events if e.kind == "expand"}
+    keys = [e["key"] for e in t_named.events if e.kind == "expand"]
+    assert keys == sorted(keys) and all(type(k) is int for k in keys)  # f, unpacked
+    assert t_named.events[-1]["path"] == named.path

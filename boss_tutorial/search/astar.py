@@ -17,19 +17,29 @@ popped: a state popped while already in CLOSED is simply ignored (lazy deletion)
 f are broken towards the larger g, which is closer to the goal and expands fewer states.
 
 Speed without a second copy: the one loop below reads ``g[s]``, ``parent[s]`` and
-``CLOSED[s]`` the same way on every graph. On a graph that numbers its states
-``0 .. num_states - 1`` (a grid: ``y * width + x``) they are flat Python lists and a
-``bytearray``, indexed by state, the cheapest lookups Python has; on any other graph
-(named states, lattice tuples) they are dictionaries (:func:`state_tables`). The heuristic
-is asked for once per goal as a one-argument function (:func:`heuristic_towards`): the grid
-works out the goal's cell once instead of at every call. With these, A* on a 512 x 512
-Moving AI map runs at about twice the speed of networkx's ``astar_path``
-(``benchmarks/bench_astar.py``).
+``CLOSED[s]`` the same way on every graph, and OPEN holds one integer per entry.
+
+* A state is a small integer. A graph that numbers its states ``0 .. num_states - 1`` (a
+  grid: ``y * width + x``) keeps g, parent and CLOSED in flat Python lists and a
+  ``bytearray``, the cheapest lookups Python has. Any other graph (named states, lattice
+  states) is searched through a :class:`NumberedGraph` view that numbers states as the
+  search meets them, as SBPL's environments do; results and traces name the graph's own
+  states.
+* A heap entry is the key ``(f, -g)`` packed into one integer
+  (:func:`~boss_tutorial.search.keys.pack_key`: exact, since Python integers do not
+  overflow) with the state's id in its lowest bits. Popping compares integers, not tuples:
+  the heap's sifting is most of A*'s time on a grid.
+* The heuristic is asked for once per goal as a one-argument function
+  (:func:`heuristic_towards`): the grid works out the goal's row and column once.
+
+With these, A* on the 512 x 512 Moving AI maps and random grids runs at 2.1-2.6 times the
+speed of networkx's ``astar_path`` (``benchmarks/bench_astar.py``).
 """
 
 from __future__ import annotations
 
 import math
+import numbers
 import time
 from heapq import heappop, heappush
 
@@ -139,19 +149,43 @@ class NumberedGraph:
 
     def successors(self, i: int) -> list:
         ID = self.id  # (costs as Python ints: a numpy integer would overflow a packed key)
-        return [(ID[s2], c if type(c) is int else _as_int(c))
+        return [(ID[s2], c if type(c) is int else _as_cost(c))
                 for s2, c in self.graph.successors(self.states[i])]
 
     def heuristic_towards(self, h):
         """The one-state heuristic ``h`` of the graph's states, read on ids."""
-        states = self.states
+        states = self.states  # (as ints: a numpy state may make a numpy heuristic value)
         return lambda i: _as_int(h(states[i]))
 
 
 def _as_int(v) -> int:
-    """An integer cost or heuristic value as a Python int (a float rounded down, which
-    keeps an admissible, consistent heuristic so with integer costs)."""
-    return v if type(v) is int else math.floor(v)
+    """A cost or heuristic value as a Python int: a float rounded down, a numpy integer
+    converted (it would overflow a packed key); ``ValueError`` for NaN or infinity."""
+    if type(v) is int:
+        return v
+    if isinstance(v, bool) or not isinstance(v, numbers.Real) or not math.isfinite(v):
+        raise ValueError(f"A* needs finite integer costs and heuristic values, got {v!r}")
+    return math.floor(v)
+
+
+def _as_cost(c) -> int:
+    """An edge cost as a Python int (a numpy integer would overflow a packed key)."""
+    if not isinstance(c, bool) and isinstance(c, numbers.Real) and c == c and c >= 0 \
+            and c != math.inf and c == int(c):
+        return int(c)
+    raise ValueError(f"A* needs non-negative integer edge costs, got {c!r}")
+
+
+def _packable(f, g) -> tuple:
+    """``(f, g)`` as Python ints that :func:`pack_key` packs exactly (a numpy integer cost
+    converted, a whole float too), or a ``ValueError`` saying why not."""
+    if not (isinstance(f, numbers.Integral) or isinstance(f, float) and f.is_integer()) \
+            or not (isinstance(g, numbers.Integral) or isinstance(g, float) and g.is_integer()):
+        raise ValueError(f"A* needs integer costs and heuristic values (round costs up with "
+                         f"search.costs.edge_cost), got g = {g!r}, f = {f!r}")
+    if not -KEY_LIMIT < int(g) < KEY_LIMIT:
+        raise ValueError(f"g = {g} is too large for exact keys (at most 2**63 - 1)")
+    return int(f), int(g)
 
 
 class _NamedTrace:
@@ -170,15 +204,25 @@ def heuristic_towards(graph, goal, heuristic=None):
     """The heuristic towards ``goal`` as a function of one state, ``h(s)``.
 
     A graph may offer ``heuristic_to(goal)``, a version with the goal worked out once (the
-    grid's octile distance); otherwise this is ``heuristic(s, goal)`` (``heuristic``
-    defaulting to ``graph.heuristic``).
+    grid's octile distance), trusted to return Python ints; otherwise this is
+    ``heuristic(s, goal)`` (``heuristic`` defaulting to ``graph.heuristic``) as an int:
+    a float is rounded down, which keeps an admissible and consistent heuristic so (with
+    integer costs, ``h(a) <= c + h(b)`` gives ``floor(h(a)) <= c + floor(h(b))``), and the
+    packed keys of OPEN need integers.
+
+    Examples
+    --------
+    >>> from boss_tutorial.search import ExplicitGraph
+    >>> h = heuristic_towards(ExplicitGraph([("A", "B", 1)]), "B", lambda s, goal: 0.75)
+    >>> h("A")
+    0
     """
     if heuristic is None:
         heuristic_to = getattr(graph, "heuristic_to", None)
         if heuristic_to is not None:
             return heuristic_to(goal)
         heuristic = graph.heuristic
-    return lambda s: heuristic(s, goal)
+    return lambda s: _as_int(heuristic(s, goal))
 
 
 def reconstruct_path(parent, goal) -> list:
@@ -281,8 +325,6 @@ def astar(graph, start, goal, *, heuristic=None, trace=None, max_expansions=None
         CLOSED[s] = True
         expansions += 1
         g_s = g[s]
-        if g_s >= KEY_LIMIT:  # (never on a grid) packed keys are exact only below this
-            raise ValueError(f"g = {g_s} is too large for exact keys (at most 2**63 - 1)")
         if recording:
             trace.record("expand", s, g=g_s, key=unpack_key(entry >> id_bits)[0])
             trace.record("closed_insert", s)
@@ -297,8 +339,9 @@ def astar(graph, start, goal, *, heuristic=None, trace=None, max_expansions=None
                 g[s2] = g_new
                 parent[s2] = s
                 f2 = g_new + h(s2)
-                # pack_key(f2, -g_new), written out: a call per push would cost about 10 %.
-                # (Exact while g < 2**63, which every expansion checks.)
+                if type(f2) is not int or g_new >= KEY_LIMIT:  # (the packing needs these)
+                    f2, g_new = _packable(f2, g_new)
+                # pack_key(f2, -g_new), written out: a call per push would cost about 10 %
                 heappush(OPEN, ((f2 << KEY_BITS) - g_new) << id_bits | s2)
                 if recording:
                     trace.record("set_g", s2, value=g_new)

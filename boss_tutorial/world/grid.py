@@ -113,6 +113,7 @@ class GridGraph:
         # successor lists of the other cells, computed on first use (None: not yet); a
         # list indexed by state is a cheaper lookup than a dictionary
         self._priced = [None] * self.num_states
+        self._edge_costs = {}  # (m_a, m_b, move) -> edge_cost_between(m_a, m_b, move)
 
     # -- construction -----------------------------------------------------------------
     @classmethod
@@ -166,8 +167,16 @@ class GridGraph:
         """Successor list of a cell next to dangerous terrain, its costs from the multipliers."""
         item = self.costmap.cost.item  # the multiplier of a state, as a Python float
         m_s, mask = item(s), self._mask[s]
-        return [(s + off, edge_cost_between(m_s, item(s + off), d))
-                for d, off in enumerate(self.offsets) if mask >> d & 1]
+        known = self._edge_costs  # a map has few distinct multipliers: price each pair once
+        succ = []
+        for d, off in enumerate(self.offsets):
+            if mask >> d & 1:
+                pair = (m_s, item(s + off), d)
+                c = known.get(pair)
+                if c is None:
+                    c = known[pair] = edge_cost_between(*pair)
+                succ.append((s + off, c))
+        return succ
 
     # -- the graph interface ------------------------------------------------------------
     def successors(self, s: int) -> list:

@@ -1,10 +1,10 @@
 """ARA* against A* on 512 x 512 grids: the first solution, then every episode.
 
 For each map: A* (``search.astar``, optimal) and ARA* from epsilon = 3 with step 0.5.
-Printed per map: expansions and time of A*; of ARA*'s first solution (epsilon = 3) with
-its cost and bound; of the whole ARA* run down to epsilon' = 1; then one row per ARA*
-episode (epsilon, expansions, cost in cells, bound epsilon'). Times are the best of
-``--repeat`` runs.
+One table: per map, the expansions and time of A* (the peer); of ARA*'s first solution
+(epsilon = 3) with its cost and bound; of the whole ARA* run down to epsilon' = 1; and the
+ratios of each to A*. Then each map's episodes (epsilon, expansions, cost in cells, bound
+epsilon'). Times are the best of ``--repeat`` runs.
 
 Usage::
 
@@ -63,7 +63,8 @@ def movingai(name):
     return grid, grid.state(*p.start), grid.state(*p.goal), p.optimal_length
 
 
-def run(label, grid, s, g, optimal_length, repeat, epsilon, step):
+def run(label, grid, s, g, repeat, epsilon, step) -> tuple:
+    """Table rows for one map (A*, ARA*'s first solution, all of ARA*) and its episodes."""
     t_astar, a = best_time(lambda: astar(grid, s, g), repeat)
     t_full, r = best_time(
         lambda: ARAStar(grid, s, g, epsilon=epsilon, epsilon_step=step).plan(), repeat)
@@ -72,24 +73,14 @@ def run(label, grid, s, g, optimal_length, repeat, epsilon, step):
         lambda: ARAStar(grid, s, g, epsilon=epsilon, epsilon_step=step).plan(
             max_expansions=first.expansions + 1), repeat)
     assert r1.cost == first.cost and r.cost == a.cost, "ARA* disagrees with A*"
-    scale = a.scale
-    print(f"\n== {label}: {grid.width} x {grid.height}, start {grid.xy(s)}, goal {grid.xy(g)}"
-          + (f", Moving AI optimal length {optimal_length:g}" if optimal_length else ""))
-    print(f"{'planner':<28}{'expansions':>11}{'time [s]':>10}{'cost [cells]':>14}"
-          f"{'bound':>8}{'exp. ratio':>11}{'time ratio':>11}")
-    rows = [("A* (optimal)", a.expansions, t_astar, a.cost, 1.0),
-            (f"ARA* first (eps={first.epsilon:g})", first.expansions, t_first, first.cost,
-             first.bound),
-            (f"ARA* all {len(r.iterations)} episodes", r.expansions, t_full, r.cost,
+    rows = [(label, "A* (optimal), the peer", a.expansions, t_astar, a.cost, 1.0),
+            (label, f"ARA* first (eps={first.epsilon:g})", first.expansions, t_first,
+             first.cost, first.bound),
+            (label, f"ARA* all {len(r.iterations)} episodes", r.expansions, t_full, r.cost,
              r.epsilon)]
-    for name, n, t, c, b in rows:
-        print(f"{name:<28}{n:>11}{t:>10.3f}{c / scale:>14.3f}{b:>8.4f}"
-              f"{n / a.expansions:>11.3f}{t / t_astar:>11.3f}")
-    print(f"  per episode: {'epsilon':>8}{'expansions':>12}{'cost [cells]':>14}"
-          f"{'bound':>9}")
-    for it in r.iterations:
-        print(f"  {'':13}{it.epsilon:>8g}{it.expansions:>12}{it.cost / scale:>14.3f}"
-              f"{it.bound:>9.4f}")
+    episodes = ", ".join(f"eps {it.epsilon:g}: {it.expansions} exp., cost "
+                         f"{it.cost / a.scale:.2f}, bound {it.bound:.3f}" for it in r.iterations)
+    return [(row, a.expansions, t_astar, a.scale) for row in rows], f"{label}: {episodes}"
 
 
 def main(argv=None):
@@ -98,14 +89,27 @@ def main(argv=None):
     ap.add_argument("--epsilon", type=float, default=3.0)
     ap.add_argument("--step", type=float, default=0.5)
     args = ap.parse_args(argv)
-    cases = [("random512-10-0 (Moving AI, longest problem)",
-              lambda: movingai("random/random512-10-0")),
-             ("maze512-1-0 (Moving AI, longest problem)",
-              lambda: movingai("mazes/maze512-1-0")),
-             ("random 512 x 512 grid, 20 % lethal, 20 % dangerous", random_grid)]
+    cases = [("random512-10-0", lambda: movingai("random/random512-10-0")),
+             ("maze512-1-0", lambda: movingai("mazes/maze512-1-0")),
+             ("random 20%+20% dang.", random_grid)]
+    print(f"ARA* (epsilon {args.epsilon:g}, step {args.step:g}) beside A* on the same problem "
+          f"(the longest of each Moving AI map; a random 512 x 512 grid, 20 % lethal, 20 % "
+          f"dangerous); best of {args.repeat} runs; ratios = ARA* / A* (below 1: less than A*)")
+    print(f"| {'problem':<20} | {'planner':<24} | {'expansions':>10} | {'time s':>7} | "
+          f"{'cost cells':>10} | {'bound':>6} | {'exp/A*':>6} | {'time/A*':>7} |")
+    print(f"|{'-' * 22}|{'-' * 26}|{'-' * 12}|{'-' * 9}|{'-' * 12}|{'-' * 8}|{'-' * 8}|"
+          f"{'-' * 9}|")
+    notes = []
     for label, make in cases:
-        grid, s, g, optimal = make()
-        run(label, grid, s, g, optimal, args.repeat, args.epsilon, args.step)
+        grid, s, g, _ = make()
+        rows, note = run(label, grid, s, g, args.repeat, args.epsilon, args.step)
+        notes.append(note)
+        for (name, who, n, t, c, b), n_a, t_a, scale in rows:
+            print(f"| {name:<20} | {who:<24} | {n:>10,} | {t:>7.3f} | {c / scale:>10.3f} | "
+                  f"{b:>6.3f} | {n / n_a:>6.3f} | {t / t_a:>7.3f} |", flush=True)
+    print("Episodes (expansions, cost in cells, bound epsilon'):")
+    for note in notes:
+        print(f"  {note}")
 
 
 if __name__ == "__main__":

@@ -136,7 +136,7 @@ def part_b(sizes, densities, trials: int) -> None:
     print("(b) robot in unknown terrain (Koenig & Likhachev 2002): eight-neighbour sensor, "
           f"unit costs, {trials} solvable random grids per row, fixed seeds")
     print(f"  {'size':>5} {'obst.':>6} {'moves':>7} {'replans':>8} {'D* Lite exp.':>13} "
-          f"{'A* exp.':>11} {'A*/D*':>7} {'D* s':>7} {'A* s':>7}  same first cost")
+          f"{'A* exp.':>11} {'A*/D*':>7} {'D* s':>7} {'A* s':>7} {'D*/A* s':>8}  same first cost")
     for size in sizes:
         for density in densities:
             rng = np.random.default_rng(1000 * size + int(100 * density))
@@ -167,9 +167,11 @@ def part_b(sizes, densities, trials: int) -> None:
             print(f"  {size:>5} {density:>6.0%} {moves / trials:>7.1f} {replans / trials:>8.1f} "
                   f"{totals['dstar_lite']:>13,} {totals['astar']:>11,} "
                   f"{totals['astar'] / totals['dstar_lite']:>6.2f}x "
-                  f"{secs['dstar_lite']:>7.2f} {secs['astar']:>7.2f}  "
+                  f"{secs['dstar_lite']:>7.2f} {secs['astar']:>7.2f} "
+                  f"{secs['dstar_lite'] / secs['astar']:>8.2f}  "
                   f"{'yes' if same else 'NO'}")
-    print("  (moves and replans: means per trial of the D* Lite robot; expansions: totals)")
+    print("  (moves and replans: means per trial of the D* Lite robot; expansions: totals;\n"
+          "  seconds: the whole robot run of each planner, sensing and map updates included)")
 
 
 def main(argv=None) -> None:

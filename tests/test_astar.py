@@ -286,11 +286,37 @@ def test_numpy_costs_and_float_heuristics_give_the_oracle_cost(seed, h, w):
 
 
 def test_costs_too_large_for_exact_keys_are_refused_not_misordered():
-    graph = ExplicitGraph([("S", "A", 2**62), ("A", "G", 2**62), ("S", "G", 2**63 + 5)])
+    class Huge(_NumpyCosts):  # dense ids: 64 key bits
+        def successors(self, s):
+            return [(v, c << 46) for v, c in self.grid.successors(s)]
+    grid = GridGraph(np.ones((1, 40)))
+    with pytest.raises(ValueError, match="too large for exact keys"):
+        astar(Huge(grid), 0, 39, heuristic=lambda a, b: 0)  # 10 steps pass 2**63
+    assert astar(Huge(grid), 0, 3, heuristic=lambda a, b: 0).cost == 3 * 13860 << 46
+    big = 2**300  # named states: 256 key bits, refused past them as well
+    graph = ExplicitGraph([("S", "A", big), ("A", "G", big), ("S", "G", 3 * big)])
     with pytest.raises(ValueError, match="too large for exact keys"):
         astar(graph, "S", "G")
-    below = ExplicitGraph([("S", "A", 2**62), ("A", "G", 2**62 - 1), ("S", "G", 2**63 - 2)])
-    assert astar(below, "S", "G").path == ["S", "G"]  # below the limit: exact
+
+
+def test_float_costs_through_the_view_are_exact():
+    """Fractional float costs (named states): scaled to exact integers, so the search sums
+    them exactly, and the cost comes back as a float; floats would round the sum."""
+    edges = {"S": [("A", 0.1), ("G", 0.30000000000000004)], "A": [("G", 0.2)], "G": []}
+
+    class FloatGraph:
+        def successors(self, s):
+            return edges[s]
+
+        def heuristic(self, a, b):
+            return 0.0
+
+    graph = FloatGraph()
+    r = astar(graph, "S", "G")
+    assert r.path == ["S", "A", "G"] and r.cost == 0.30000000000000004  # 0.1 + 0.2 exact
+    t = Trace()
+    astar(graph, "S", "G", trace=t)
+    assert [e["value"] for e in t.events if e.kind == "set_g"][:2] == [0, 0.1]
 
 
 def test_float_costs_are_refused_with_a_clear_message():
@@ -298,7 +324,7 @@ def test_float_costs_are_refused_with_a_clear_message():
         def successors(self, s):
             return [(v, c + 0.5) for v, c in self.grid.successors(s)]
     grid = GridGraph(np.ones((2, 3)))
-    with pytest.raises(ValueError, match="integer costs"):
+    with pytest.raises(ValueError, match="integer edge costs"):
         astar(Fractional(grid), 0, 5)
 
 

@@ -44,7 +44,7 @@ import time
 from heapq import heappop, heappush
 
 from .graph import zero_heuristic
-from .keys import KEY_BITS, KEY_LIMIT, pack_key, unpack_key
+from .keys import KEY_BITS, pack_key, unpack_key
 from .result import BUDGET_EXHAUSTED, NO_PATH, SOLVED, Iteration, PlanResult
 
 INF = math.inf
@@ -134,6 +134,13 @@ class NumberedGraph:
     states, tuples) is searched through this view, which numbers states as SBPL's
     environments do, when they are first generated. ``states[i]`` is the state of id ``i``.
 
+    Costs reach the search as Python ints (a numpy integer would overflow a packed key).
+    A graph of fractional float costs (the course's integer costs are the rule; notebook 03
+    shows why) is searched exactly too: from its first expansion on, every cost and
+    heuristic value is scaled by ``2**FLOAT_BITS``, which turns every float of at least
+    ``2**-(FLOAT_BITS - 52)`` into an exact integer, and :meth:`unscale` turns the results
+    back. Sums are then exact (floats would round them).
+
     Examples
     --------
     >>> from boss_tutorial.search import ExplicitGraph
@@ -142,87 +149,108 @@ class NumberedGraph:
     ([(1, 2), (2, 5)], ['A', 'B', 'C'])
     """
 
+    #: The scale of a graph of float costs, in bits.
+    FLOAT_BITS = 128
+    #: Key bits for a search through a view: room for scaled float costs.
+    KEY_BITS = 256
+
     def __init__(self, graph):
         self.graph = graph
         self.id = _Numbering()
         self.states = self.id.states
+        self.scale_bits = 0  # FLOAT_BITS once fractional costs were met
+        self._expanded = 0
 
     def successors(self, i: int) -> list:
-        ID = self.id  # (costs as Python ints: a numpy integer would overflow a packed key)
-        return [(ID[s2], c if type(c) is int else _as_cost(c))
-                for s2, c in self.graph.successors(self.states[i])]
+        ID = self.id
+        self._expanded += 1
+        out = [(ID[s2], c) for s2, c in self.graph.successors(self.states[i])]
+        if self.scale_bits or not all(type(c) is int for _, c in out):
+            out = [(s2, self._cost(c)) for s2, c in out]
+        return out
+
+    def _cost(self, c) -> int:
+        """An edge cost as an exact Python int in the search's units."""
+        if isinstance(c, bool) or not isinstance(c, numbers.Real) or not (0 <= c < math.inf):
+            raise ValueError(f"edge costs must be finite numbers >= 0, got {c!r}")
+        if not self.scale_bits and not float(c).is_integer():
+            if self._expanded > 1:  # integer keys are in OPEN already: cannot rescale them
+                raise ValueError(f"fractional cost {c!r} after integer ones: give a graph "
+                                 f"integer costs (search.costs.edge_cost rounds up)")
+            self.scale_bits = self.FLOAT_BITS
+        if isinstance(c, float):
+            scaled = math.ldexp(c, self.scale_bits)  # exact: a power-of-two scaling
+            if scaled != int(scaled):
+                raise ValueError(f"cost {c!r} is too small to be scaled exactly")
+            return int(scaled)
+        return int(c) << self.scale_bits
 
     def heuristic_towards(self, h):
-        """The one-state heuristic ``h`` of the graph's states, read on ids."""
-        states = self.states  # (as ints: a numpy state may make a numpy heuristic value)
-        return lambda i: _as_int(h(states[i]))
+        """The one-state heuristic ``h`` of the graph's states, read on ids, in the
+        search's integer units (rounded down, which keeps it admissible and consistent
+        with integer costs: ``h(a) <= c + h(b)`` gives ``floor(h(a)) <= c + floor(h(b))``)."""
+        states = self.states
+
+        def h_of_id(i):
+            v = h(states[i])
+            if type(v) is int and not self.scale_bits:
+                return v
+            if isinstance(v, bool) or not isinstance(v, numbers.Real) or not math.isfinite(v):
+                raise ValueError(f"heuristic values must be finite numbers, got {v!r}")
+            if isinstance(v, float):
+                return math.floor(math.ldexp(v, self.scale_bits))
+            return int(v) << self.scale_bits
+        return h_of_id
+
+    def unscale(self, v):
+        """A cost of the search as the graph states it (an int, or a float)."""
+        if not self.scale_bits or v == INF:
+            return v
+        return v / (1 << self.scale_bits)
 
 
-def _as_int(v) -> int:
-    """A cost or heuristic value as a Python int: a float rounded down, a numpy integer
-    converted (it would overflow a packed key); ``ValueError`` for NaN or infinity."""
-    if type(v) is int:
-        return v
-    if isinstance(v, bool) or not isinstance(v, numbers.Real) or not math.isfinite(v):
-        raise ValueError(f"A* needs finite integer costs and heuristic values, got {v!r}")
-    return math.floor(v)
-
-
-def _as_cost(c) -> int:
-    """An edge cost as a Python int (a numpy integer would overflow a packed key)."""
-    if not isinstance(c, bool) and isinstance(c, numbers.Real) and c == c and c >= 0 \
-            and c != math.inf and c == int(c):
-        return int(c)
-    raise ValueError(f"A* needs non-negative integer edge costs, got {c!r}")
-
-
-def _packable(f, g) -> tuple:
-    """``(f, g)`` as Python ints that :func:`pack_key` packs exactly (a numpy integer cost
-    converted, a whole float too), or a ``ValueError`` saying why not."""
-    if not (isinstance(f, numbers.Integral) or isinstance(f, float) and f.is_integer()) \
-            or not (isinstance(g, numbers.Integral) or isinstance(g, float) and g.is_integer()):
-        raise ValueError(f"A* needs integer costs and heuristic values (round costs up with "
-                         f"search.costs.edge_cost), got g = {g!r}, f = {f!r}")
-    if not -KEY_LIMIT < int(g) < KEY_LIMIT:
-        raise ValueError(f"g = {g} is too large for exact keys (at most 2**63 - 1)")
-    return int(f), int(g)
+def _packable(f, g, key_limit) -> tuple:
+    """``(f, g)`` as Python ints that :func:`pack_key` packs exactly: a numpy integer or
+    whole float converted, a fractional f (from a float heuristic) rounded down, which is
+    ``g + floor(h)``; or a ``ValueError`` saying why not."""
+    if not (isinstance(g, numbers.Integral) or isinstance(g, float) and g.is_integer()):
+        raise ValueError(f"A* needs integer edge costs (search.costs.edge_cost rounds up), "
+                         f"got g = {g!r}")
+    if isinstance(f, bool) or not isinstance(f, numbers.Real) or not math.isfinite(f):
+        raise ValueError(f"A* needs finite heuristic values, got f = {f!r}")
+    if not -key_limit < int(g) < key_limit:
+        raise ValueError(f"g = {g} is too large for exact keys (at most {key_limit} - 1)")
+    return math.floor(f), int(g)
 
 
 class _NamedTrace:
-    """Records a trace of a search over ids with the graph's own states."""
+    """Records a trace of a search over ids with the graph's own states and units."""
 
-    __slots__ = ("trace", "states")
+    __slots__ = ("trace", "view")
 
-    def __init__(self, trace, states):
-        self.trace, self.states = trace, states
+    def __init__(self, trace, view):
+        self.trace, self.view = trace, view
 
     def record(self, kind, state, **data):
-        self.trace.record(kind, None if state is None else self.states[state], **data)
+        if self.view.scale_bits:
+            data = {k: (self.view.unscale(v) if k in ("value", "g", "key") else v)
+                    for k, v in data.items()}
+        self.trace.record(kind, None if state is None else self.view.states[state], **data)
 
 
 def heuristic_towards(graph, goal, heuristic=None):
     """The heuristic towards ``goal`` as a function of one state, ``h(s)``.
 
     A graph may offer ``heuristic_to(goal)``, a version with the goal worked out once (the
-    grid's octile distance), trusted to return Python ints; otherwise this is
-    ``heuristic(s, goal)`` (``heuristic`` defaulting to ``graph.heuristic``) as an int:
-    a float is rounded down, which keeps an admissible and consistent heuristic so (with
-    integer costs, ``h(a) <= c + h(b)`` gives ``floor(h(a)) <= c + floor(h(b))``), and the
-    packed keys of OPEN need integers.
-
-    Examples
-    --------
-    >>> from boss_tutorial.search import ExplicitGraph
-    >>> h = heuristic_towards(ExplicitGraph([("A", "B", 1)]), "B", lambda s, goal: 0.75)
-    >>> h("A")
-    0
+    grid's octile distance); otherwise this is ``heuristic(s, goal)`` (``heuristic``
+    defaulting to ``graph.heuristic``).
     """
     if heuristic is None:
         heuristic_to = getattr(graph, "heuristic_to", None)
         if heuristic_to is not None:
             return heuristic_to(goal)
         heuristic = graph.heuristic
-    return lambda s: _as_int(heuristic(s, goal))
+    return lambda s: heuristic(s, goal)
 
 
 def reconstruct_path(parent, goal) -> list:
@@ -289,7 +317,7 @@ def astar(graph, start, goal, *, heuristic=None, trace=None, max_expansions=None
         h = view.heuristic_towards(h)
         start, goal = view.id[start], view.id[goal]
         if trace is not None:
-            trace = _NamedTrace(trace, view.states)
+            trace = _NamedTrace(trace, view)
     successors = graph.successors
     deadline = None if time_limit is None else time.perf_counter() + time_limit
     budget = -1 if max_expansions is None else max_expansions  # -1: expansions never reach it
@@ -302,9 +330,11 @@ def astar(graph, start, goal, *, heuristic=None, trace=None, max_expansions=None
     # the state in the lowest id_bits bits. One integer compares much faster than a tuple.
     id_bits = graph.num_states.bit_length() if view is None else 64  # (ids < 2**64)
     id_mask = (1 << id_bits) - 1
+    key_bits = KEY_BITS if view is None else view.KEY_BITS  # (room for scaled floats)
+    key_limit = 1 << (key_bits - 1)
     g[start] = 0
     h_start = h(start)
-    OPEN = [pack_key(h_start, 0) << id_bits | start]
+    OPEN = [pack_key(*_packable(h_start, 0, key_limit), bits=key_bits) << id_bits | start]
     if recording:
         trace.record("iteration", None, index=0, epsilon=1.0)
         trace.record("set_g", start, value=0)
@@ -326,7 +356,7 @@ def astar(graph, start, goal, *, heuristic=None, trace=None, max_expansions=None
         expansions += 1
         g_s = g[s]
         if recording:
-            trace.record("expand", s, g=g_s, key=unpack_key(entry >> id_bits)[0])
+            trace.record("expand", s, g=g_s, key=unpack_key(entry >> id_bits, key_bits)[0])
             trace.record("closed_insert", s)
         if s == goal:
             status = SOLVED
@@ -339,19 +369,20 @@ def astar(graph, start, goal, *, heuristic=None, trace=None, max_expansions=None
                 g[s2] = g_new
                 parent[s2] = s
                 f2 = g_new + h(s2)
-                if type(f2) is not int or g_new >= KEY_LIMIT:  # (the packing needs these)
-                    f2, g_new = _packable(f2, g_new)
+                if type(f2) is not int or g_new >= key_limit:  # (the packing needs these)
+                    f2, g_new = _packable(f2, g_new, key_limit)
                 # pack_key(f2, -g_new), written out: a call per push would cost about 10 %
-                heappush(OPEN, ((f2 << KEY_BITS) - g_new) << id_bits | s2)
+                heappush(OPEN, ((f2 << key_bits) - g_new) << id_bits | s2)
                 if recording:
                     trace.record("set_g", s2, value=g_new)
                     trace.record("open_insert", s2, key=f2)
 
     if status == SOLVED:
         path = reconstruct_path(parent, goal)
+        cost = g[goal]
         if view is not None:
             path, trace = [view.states[i] for i in path], trace and trace.trace
-        cost = g[goal]
+            cost = view.unscale(cost)
         if recording:
             trace.record("solution", None, path=path, cost=cost, epsilon=1.0, bound=1.0)
         return PlanResult(

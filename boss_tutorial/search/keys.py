@@ -47,7 +47,7 @@ KEY_LIMIT = _HALF
 INF = math.inf
 
 
-def pack_key(k1, k2):
+def pack_key(k1, k2, bits: int = KEY_BITS):
     """The key ``[k1, k2]`` as one integer ordered as the pair (``inf`` for an infinite key).
 
     Parameters
@@ -55,6 +55,9 @@ def pack_key(k1, k2):
     k1, k2 : int
         The key's components; ``-2**63 <= k2 < 2**63``. Both ``inf`` (a state with no
         path yet) gives ``inf``.
+    bits : int
+        The bits below ``k1`` (``KEY_BITS``); ``k2`` must fit in ``bits - 1`` bits and a
+        sign. A search of scaled float costs needs more room.
 
     Raises
     ------
@@ -67,8 +70,9 @@ def pack_key(k1, k2):
     >>> pack_key(2, 5) == 2 * 2**64 + 5
     True
     """
-    if type(k1) is int and type(k2) is int and -_HALF <= k2 < _HALF:  # the common case
-        return (k1 << KEY_BITS) + k2
+    half = _HALF if bits == KEY_BITS else 1 << (bits - 1)
+    if type(k1) is int and type(k2) is int and -half <= k2 < half:  # the common case
+        return (k1 << bits) + k2
     if k1 == INF and k2 == INF:
         return INF
     try:  # any integer type (numpy's int64 is not a Python int), never a float or bool
@@ -78,13 +82,13 @@ def pack_key(k1, k2):
     except TypeError:
         raise ValueError(f"key [{k1!r}, {k2!r}]: components must be integers (or both inf)")\
             from None
-    if -_HALF <= k2 < _HALF:
-        return (k1 << KEY_BITS) + k2
+    if -half <= k2 < half:
+        return (k1 << bits) + k2
     raise ValueError(f"key [{k1}, {k2}]: the second component is outside "
-                     f"[-2**{KEY_BITS - 1}, 2**{KEY_BITS - 1})")
+                     f"[-2**{bits - 1}, 2**{bits - 1})")
 
 
-def unpack_key(packed) -> tuple:
+def unpack_key(packed, bits: int = KEY_BITS) -> tuple:
     """The pair ``(k1, k2)`` that :func:`pack_key` packed into ``packed``.
 
     Examples
@@ -94,5 +98,5 @@ def unpack_key(packed) -> tuple:
     """
     if packed == INF:
         return (INF, INF)
-    k1 = (packed + _HALF) >> KEY_BITS  # rounds k2 into [-2**63, 2**63)
-    return (k1, packed - (k1 << KEY_BITS))
+    k1 = (packed + (1 << (bits - 1))) >> bits  # rounds k2 into [-2**63, 2**63)
+    return (k1, packed - (k1 << bits))

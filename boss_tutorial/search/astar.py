@@ -20,8 +20,8 @@ Speed without a second copy: the one loop below reads ``g[s]``, ``parent[s]`` an
 ``CLOSED[s]`` the same way on every graph, and OPEN holds one integer per entry.
 
 * A state is a small integer. A graph that numbers its states ``0 .. num_states - 1`` (a
-  grid: ``y * width + x``) keeps g, parent and CLOSED in flat Python lists and a
-  ``bytearray``, the cheapest lookups Python has. Any other graph (named states, lattice
+  grid: ``y * width + x``) keeps g, parent and CLOSED in flat Python lists, the cheapest
+  lookups Python has. Any other graph (named states, lattice
   states) is searched through a :class:`NumberedGraph` view that numbers states as the
   search meets them, as SBPL's environments do; results and traces name the graph's own
   states.
@@ -100,7 +100,7 @@ def state_tables(graph, start, goal) -> tuple:
     """
     if _dense(graph, start, goal):
         n = graph.num_states
-        return [INF] * n, [None] * n, bytearray(n)
+        return [INF] * n, [None] * n, [False] * n  # (a list reads faster than a bytearray)
     return _Table(INF), _Table(None), _Table(False)
 
 

@@ -64,6 +64,37 @@ def edge_cost_between(m_a: float, m_b: float, move: int) -> int:
     return max(base, math.ceil(COST_SCALE * LENGTHS[move] * mean - 1e-9))
 
 
+_PLAIN_SUCCESSORS: dict = {}  # map width -> the 256 functions of plain_successor_functions
+
+
+def plain_successor_functions(width: int) -> list:
+    """For each move mask, the successors of a free-terrain cell as a function of its id.
+
+    Moving along move ``d`` adds ``dy * width + dx`` to the state id anywhere on the map,
+    so a cell whose moves are the bits of ``mask`` has the successors ``s + offset`` with
+    the free-terrain costs. Each of the 256 lists is written out once as a small function,
+    ``lambda s: [(s + 1, 13860), (s + width, 13860), ...]``: building the list from
+    constants takes half the time of a loop over the moves, and ``successors`` is the call
+    every search makes most. Built once per map width.
+
+    Examples
+    --------
+    >>> east_and_south = 1 | 4  # bits 0 and 2 of MOVES: (1, 0) and (0, 1)
+    >>> plain_successor_functions(10)[east_and_south](23)
+    [(24, 13860), (33, 13860)]
+    """
+    fns = _PLAIN_SUCCESSORS.get(width)
+    if fns is None:
+        offsets = [dy * width + dx for dx, dy in MOVES]
+        fns = []
+        for mask in range(256):
+            pairs = ", ".join(f"(s + {offsets[d]}, {BASE_COSTS[d]})" for d in range(8)
+                              if mask >> d & 1)
+            fns.append(eval(f"lambda s: [{pairs}]"))  # (only integers in the source)
+        fns = _PLAIN_SUCCESSORS[width] = fns
+    return fns
+
+
 class GridGraph:
     """The 8-connected grid graph of a cost map.
 
@@ -104,9 +135,8 @@ class GridGraph:
         self.num_states = self.width * self.height
         #: state-id offset of each move: the same everywhere on the map
         self.offsets = tuple(dy * w + dx for dx, dy in MOVES)
-        # the successors, as (offset, cost), of a cell with free-terrain edges, per mask
-        self._move_sets = [tuple((self.offsets[d], BASE_COSTS[d]) for d in range(8)
-                                 if mask >> d & 1) for mask in range(256)]
+        # the successors of a cell with free-terrain edges, as a function of s, per mask
+        self._move_sets = plain_successor_functions(w)
         mask, plain = self._masks(costmap.cost)
         self._mask = bytearray(mask.tobytes())    # one byte per cell: which moves exist
         self._plain = bytearray(plain.tobytes())  # 1 where every edge costs the free price
@@ -182,7 +212,7 @@ class GridGraph:
     def successors(self, s: int) -> list:
         """``(neighbour, cost)`` pairs of the edges leaving ``s`` (do not modify the list)."""
         if self._plain[s]:
-            return [(s + off, c) for off, c in self._move_sets[self._mask[s]]]
+            return self._move_sets[self._mask[s]](s)
         succ = self._priced[s]
         if succ is None:
             succ = self._priced[s] = self._priced_successors(s)

@@ -18,9 +18,11 @@ Nothing is stored per edge. Each cell keeps one byte, its *move mask*: bit ``d``
 the edge along move ``d`` of :data:`MOVES` exists. Moving along move ``d`` adds the same
 offset to the state id everywhere on the map (``dy * width + dx``), so the successors of a
 cell whose edges all cost the free-terrain price are ``s + offset`` for the moves in its
-mask, read from a table of 256 move sets built once. Only cells next to dangerous terrain
-compute their edge costs from the multipliers, on first use, and keep them. A 2048 x 2048
-map is then two bytes per cell plus the cost map itself, built by a few numpy passes.
+mask: one of 256 small functions, shared by all maps of that width, writes the list out
+(:func:`successor_function`). Only cells next to dangerous terrain compute their edge
+costs from the multipliers, on first use, and keep the function of their pattern of
+``(offset, cost)`` pairs, which many cells share. A 2048 x 2048 map is then two bytes
+per cell, a reference per cell and the cost map itself, built by a few numpy passes.
 
 The heuristic is the octile distance in the same integer units, ``STRAIGHT_COST *
 (max - min) + DIAGONAL_COST * min`` of the |dx|, |dy|: exactly the free-terrain cost, hence
@@ -64,18 +66,41 @@ def edge_cost_between(m_a: float, m_b: float, move: int) -> int:
     return max(base, math.ceil(COST_SCALE * LENGTHS[move] * mean - 1e-9))
 
 
-_PLAIN_SUCCESSORS: dict = {}  # map width -> the 256 functions of plain_successor_functions
+_SUCCESSOR_FUNCTIONS: dict = {}  # ((offset, cost), ...) -> its successor function
+_MAX_COMPILED = 50_000  # beyond this many patterns, functions loop instead of compiling
+
+
+def successor_function(pairs: tuple):
+    """``lambda s: [(s + offset, cost), ...]`` for the ``(offset, cost)`` pairs, shared.
+
+    Moving along move ``d`` adds ``dy * width + dx`` to the state id anywhere on the map,
+    so a cell's successors are ``s + offset`` for the moves it has, with its edge costs:
+    many cells share one pattern of ``(offset, cost)`` pairs. Each pattern's list is
+    written out once as a small function from constants, which builds it in half the time
+    of a loop over the pairs (``successors`` is the call every search makes most) and lets
+    cells share one object instead of keeping a list each. (Past ``_MAX_COMPILED`` patterns,
+    a map of nearly continuous costs, the function loops over the pairs instead.)
+
+    Examples
+    --------
+    >>> successor_function(((1, 13860), (10, 13860)))(23)
+    [(24, 13860), (33, 13860)]
+    """
+    fn = _SUCCESSOR_FUNCTIONS.get(pairs)
+    if fn is None:
+        if len(_SUCCESSOR_FUNCTIONS) < _MAX_COMPILED:
+            body = ", ".join(f"(s + {int(off)}, {int(c)})" for off, c in pairs)
+            fn = eval(f"lambda s: [{body}]")  # (only integers in the source)
+        else:
+            def fn(s, pairs=pairs):
+                return [(s + off, c) for off, c in pairs]
+        _SUCCESSOR_FUNCTIONS[pairs] = fn
+    return fn
 
 
 def plain_successor_functions(width: int) -> list:
-    """For each move mask, the successors of a free-terrain cell as a function of its id.
-
-    Moving along move ``d`` adds ``dy * width + dx`` to the state id anywhere on the map,
-    so a cell whose moves are the bits of ``mask`` has the successors ``s + offset`` with
-    the free-terrain costs. Each of the 256 lists is written out once as a small function,
-    ``lambda s: [(s + 1, 13860), (s + width, 13860), ...]``: building the list from
-    constants takes half the time of a loop over the moves, and ``successors`` is the call
-    every search makes most. Built once per map width.
+    """For each of the 256 move masks, the successors of a free-terrain cell with those
+    moves, as a function of its state id (:func:`successor_function`).
 
     Examples
     --------
@@ -83,16 +108,9 @@ def plain_successor_functions(width: int) -> list:
     >>> plain_successor_functions(10)[east_and_south](23)
     [(24, 13860), (33, 13860)]
     """
-    fns = _PLAIN_SUCCESSORS.get(width)
-    if fns is None:
-        offsets = [dy * width + dx for dx, dy in MOVES]
-        fns = []
-        for mask in range(256):
-            pairs = ", ".join(f"(s + {offsets[d]}, {BASE_COSTS[d]})" for d in range(8)
-                              if mask >> d & 1)
-            fns.append(eval(f"lambda s: [{pairs}]"))  # (only integers in the source)
-        fns = _PLAIN_SUCCESSORS[width] = fns
-    return fns
+    offsets = [dy * width + dx for dx, dy in MOVES]
+    return [successor_function(tuple((offsets[d], BASE_COSTS[d]) for d in range(8)
+                                     if mask >> d & 1)) for mask in range(256)]
 
 
 class GridGraph:
@@ -140,8 +158,7 @@ class GridGraph:
         mask, plain = self._masks(costmap.cost)
         self._mask = bytearray(mask.tobytes())    # one byte per cell: which moves exist
         self._plain = bytearray(plain.tobytes())  # 1 where every edge costs the free price
-        # successor lists of the other cells, computed on first use (None: not yet); a
-        # list indexed by state is a cheaper lookup than a dictionary
+        # successor functions of the other cells, found on first use (None: not yet)
         self._priced = [None] * self.num_states
         self._edge_costs = {}  # (m_a, m_b, move) -> edge_cost_between(m_a, m_b, move)
 
@@ -193,30 +210,31 @@ class GridGraph:
             plain = plain and cost[ty, tx] == 1.0
         return mask, int(plain)
 
-    def _priced_successors(self, s: int) -> list:
-        """Successor list of a cell next to dangerous terrain, its costs from the multipliers."""
+    def _priced_function(self, s: int):
+        """The successor function of a cell next to dangerous terrain, its costs from the
+        multipliers (:func:`successor_function`)."""
         item = self.costmap.cost.item  # the multiplier of a state, as a Python float
         m_s, mask = item(s), self._mask[s]
         known = self._edge_costs  # a map has few distinct multipliers: price each pair once
-        succ = []
+        pairs = []
         for d, off in enumerate(self.offsets):
             if mask >> d & 1:
-                pair = (m_s, item(s + off), d)
-                c = known.get(pair)
+                key = (m_s, item(s + off), d)
+                c = known.get(key)
                 if c is None:
-                    c = known[pair] = edge_cost_between(*pair)
-                succ.append((s + off, c))
-        return succ
+                    c = known[key] = edge_cost_between(*key)
+                pairs.append((off, c))
+        return successor_function(tuple(pairs))
 
     # -- the graph interface ------------------------------------------------------------
     def successors(self, s: int) -> list:
-        """``(neighbour, cost)`` pairs of the edges leaving ``s`` (do not modify the list)."""
+        """``(neighbour, cost)`` pairs of the edges leaving ``s``, a new list each call."""
         if self._plain[s]:
             return self._move_sets[self._mask[s]](s)
-        succ = self._priced[s]
-        if succ is None:
-            succ = self._priced[s] = self._priced_successors(s)
-        return succ
+        fn = self._priced[s]
+        if fn is None:
+            fn = self._priced[s] = self._priced_function(s)
+        return fn(s)
 
     #: ``(neighbour, cost)`` pairs of the edges entering ``s``: costs are symmetric, so
     #: they are the edges leaving ``s``, reversed.

@@ -67,7 +67,7 @@ def edge_cost_between(m_a: float, m_b: float, move: int) -> int:
 
 
 _SUCCESSOR_FUNCTIONS: dict = {}  # ((offset, cost), ...) -> its successor function
-_MAX_COMPILED = 50_000  # beyond this many patterns, functions loop instead of compiling
+_MAX_COMPILED = 20_000  # beyond this many patterns, functions loop instead of compiling
 
 
 def successor_function(pairs: tuple):

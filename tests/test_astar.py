@@ -344,3 +344,24 @@ def test_named_states_are_searched_through_ids_and_traced_by_name():
     keys = [e["key"] for e in t_named.events if e.kind == "expand"]
     assert keys == sorted(keys) and all(type(k) is int for k in keys)  # f, unpacked
     assert t_named.events[-1]["path"] == named.path
+
+
+def test_graphs_with_their_own_int_ids_skip_the_numbering():
+    """``int_state_ids = True``: the states (sparse ints here) are their own heap ids."""
+    class Sparse:
+        int_state_ids = True
+
+        def __init__(self, grid):
+            self.grid = grid
+
+        def successors(self, s):
+            return [(v * 1000, c) for v, c in self.grid.successors(s // 1000)]
+
+        def heuristic(self, a, b):
+            return self.grid.heuristic(a // 1000, b // 1000)
+
+    grid = GridGraph.from_strings(["......", ".####.", "......"])
+    s, g = grid.state(0, 2), grid.state(5, 0)
+    r, ref = astar(Sparse(grid), s * 1000, g * 1000), astar(grid, s, g)
+    assert r.cost == ref.cost and [v // 1000 for v in r.path] == ref.path
+    assert r.expansions == ref.expansions

@@ -6,7 +6,8 @@ when given one. Nothing in this package imports the rest of ``boss_tutorial``.
 
 Modules: :mod:`.astar` (A*, Dijkstra), :mod:`.ara_star` (ARA*), :mod:`.dstar_lite`
 (D* Lite), :mod:`.anytime_dstar` (AD*), and what they share: :mod:`.costs`, :mod:`.graph`,
-:mod:`.queue`, :mod:`.trace`, :mod:`.result`, :mod:`.greedy` (paths from a backward search).
+:mod:`.queue`, :mod:`.keys` (keys packed into one integer, A*'s heap), :mod:`.trace`,
+:mod:`.result`, :mod:`.greedy` (paths from a backward search).
 """
 
 from .anytime_dstar import AnytimeDStar, SignificantChange

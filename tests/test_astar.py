@@ -346,11 +346,10 @@ def test_named_states_are_searched_through_ids_and_traced_by_name():
     assert t_named.events[-1]["path"] == named.path
 
 
-def test_graphs_with_their_own_int_ids_skip_the_numbering():
-    """``int_state_ids = True``: the states (sparse ints here) are their own heap ids."""
+def test_graphs_of_int_states_are_their_own_ids_and_bad_ids_are_refused():
+    """Sparse int states are their own heap ids (no numbering); a negative one is
+    refused, not packed into a wrong entry."""
     class Sparse:
-        int_state_ids = True
-
         def __init__(self, grid):
             self.grid = grid
 
@@ -365,3 +364,6 @@ def test_graphs_with_their_own_int_ids_skip_the_numbering():
     r, ref = astar(Sparse(grid), s * 1000, g * 1000), astar(grid, s, g)
     assert r.cost == ref.cost and [v // 1000 for v in r.path] == ref.path
     assert r.expansions == ref.expansions
+    graph = ExplicitGraph([(0, 1, 1), (1, -2, 1), (-2, 3, 1)])
+    with pytest.raises(ValueError, match="state -2"):
+        astar(graph, 0, 3)

@@ -214,10 +214,14 @@ class NumberedGraph:
         return v / (1 << self.scale_bits)
 
 
-def _packable(f, g, key_limit) -> tuple:
+def _packable(f, g, key_limit, s, id_bits) -> tuple:
     """``(f, g)`` as Python ints that :func:`pack_key` packs exactly: a numpy integer or
     whole float converted, a fractional f (from a float heuristic) rounded down, which is
-    ``g + floor(h)``; or a ``ValueError`` saying why not."""
+    ``g + floor(h)``; or a ``ValueError`` saying why not (also for a state id ``s`` that
+    does not fit in ``id_bits`` bits)."""
+    if type(s) is not int or s >> id_bits:
+        raise ValueError(f"state {s!r}: a graph whose start and goal are ints >= 0 must have "
+                         f"only such states, below 2**{id_bits}")
     if not (isinstance(g, numbers.Integral) or isinstance(g, float) and g.is_integer()):
         raise ValueError(f"A* needs integer edge costs (search.costs.edge_cost rounds up), "
                          f"got g = {g!r}")
@@ -278,11 +282,9 @@ def astar(graph, start, goal, *, heuristic=None, trace=None, max_expansions=None
         :mod:`boss_tutorial.search.graph`), e.g. a :class:`~boss_tutorial.world.GridGraph`.
         A graph whose states are exactly the ints ``0 .. num_states - 1`` says so with a
         ``num_states`` attribute (A* then keeps its tables in flat arrays), and may offer
-        ``heuristic_to(goal)``, the heuristic as a function of one state. A graph whose
-        states are ints in ``[0, 2**64)`` without a fixed count (ids given as states are
-        generated) may say so with ``int_state_ids = True``: A* then uses them as they
-        are instead of numbering them (:class:`NumberedGraph`), about 15 % faster on the
-        lattice.
+        ``heuristic_to(goal)``, the heuristic as a function of one state. States that are
+        ints ``>= 0`` without a fixed count (a lattice numbers its states as it generates
+        them) are their own ids; any other states are numbered (:class:`NumberedGraph`).
     start, goal : state
         Hashable states of ``graph``.
     heuristic : callable, optional
@@ -322,10 +324,9 @@ def astar(graph, start, goal, *, heuristic=None, trace=None, max_expansions=None
     h = heuristic_towards(graph, goal, heuristic)
     view = None
     dense = _dense(graph, start, goal)
-    # a graph may promise that its states are ints in [0, 2**64) (a lattice numbering its
-    # states as it generates them): they are their own ids, in dictionaries
-    own_ids = (not dense and getattr(graph, "int_state_ids", False) is True
-               and type(start) is int and type(goal) is int and start >= 0 and goal >= 0)
+    # states that are ints >= 0 (a lattice numbering its states as it generates them) are
+    # their own ids, with dictionaries for tables; each pushed one is checked below 2**64
+    own_ids = not dense and type(start) is int and type(goal) is int and min(start, goal) >= 0
     if not dense and not own_ids:  # search over ids (see NumberedGraph)
         view = graph = NumberedGraph(graph)
         h = view.heuristic_towards(h)
@@ -348,7 +349,8 @@ def astar(graph, start, goal, *, heuristic=None, trace=None, max_expansions=None
     key_limit = 1 << (key_bits - 1)
     g[start] = 0
     h_start = h(start)
-    OPEN = [pack_key(*_packable(h_start, 0, key_limit), bits=key_bits) << id_bits | start]
+    OPEN = [pack_key(*_packable(h_start, 0, key_limit, start, id_bits), bits=key_bits)
+            << id_bits | start]
     if recording:
         trace.record("iteration", None, index=0, epsilon=1.0)
         trace.record("set_g", start, value=0)
@@ -383,8 +385,8 @@ def astar(graph, start, goal, *, heuristic=None, trace=None, max_expansions=None
                 g[s2] = g_new
                 parent[s2] = s
                 f2 = g_new + h(s2)
-                if type(f2) is not int or g_new >= key_limit:  # (the packing needs these)
-                    f2, g_new = _packable(f2, g_new, key_limit)
+                if type(f2) is not int or g_new >= key_limit or s2 >> id_bits:  # (packable?)
+                    f2, g_new = _packable(f2, g_new, key_limit, s2, id_bits)
                 # pack_key(f2, -g_new), written out: a call per push would cost about 10 %
                 heappush(OPEN, ((f2 << key_bits) - g_new) << id_bits | s2)
                 if recording:

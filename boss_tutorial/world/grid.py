@@ -18,9 +18,11 @@ Nothing is stored per edge. Each cell keeps one byte, its *move mask*: bit ``d``
 the edge along move ``d`` of :data:`MOVES` exists. Moving along move ``d`` adds the same
 offset to the state id everywhere on the map (``dy * width + dx``), so the successors of a
 cell whose edges all cost the free-terrain price are ``s + offset`` for the moves in its
-mask, read from a table of 256 move sets built once. Only cells next to dangerous terrain
-compute their edge costs from the multipliers, on first use, and keep them. A 2048 x 2048
-map is then two bytes per cell plus the cost map itself, built by a few numpy passes.
+mask: one of 256 small functions, shared by all maps of that width, writes the list out
+(:func:`successor_function`). Only cells next to dangerous terrain compute their edge
+costs from the multipliers, on first use, and keep the function of their pattern of
+``(offset, cost)`` pairs, which many cells share. A 2048 x 2048 map is then two bytes
+per cell, a reference per cell and the cost map itself, built by a few numpy passes.
 
 The heuristic is the octile distance in the same integer units, ``STRAIGHT_COST *
 (max - min) + DIAGONAL_COST * min`` of the |dx|, |dy|: exactly the free-terrain cost, hence
@@ -64,6 +66,53 @@ def edge_cost_between(m_a: float, m_b: float, move: int) -> int:
     return max(base, math.ceil(COST_SCALE * LENGTHS[move] * mean - 1e-9))
 
 
+_SUCCESSOR_FUNCTIONS: dict = {}  # ((offset, cost), ...) -> its successor function
+_MAX_COMPILED = 20_000  # beyond this many patterns, functions loop instead of compiling
+
+
+def successor_function(pairs: tuple):
+    """``lambda s: [(s + offset, cost), ...]`` for the ``(offset, cost)`` pairs, shared.
+
+    Moving along move ``d`` adds ``dy * width + dx`` to the state id anywhere on the map,
+    so a cell's successors are ``s + offset`` for the moves it has, with its edge costs:
+    many cells share one pattern of ``(offset, cost)`` pairs. Each pattern's list is
+    written out once as a small function from constants, which builds it in half the time
+    of a loop over the pairs (``successors`` is the call every search makes most) and lets
+    cells share one object instead of keeping a list each. (Past ``_MAX_COMPILED`` patterns,
+    a map of nearly continuous costs, the function loops over the pairs instead.)
+
+    Examples
+    --------
+    >>> successor_function(((1, 13860), (10, 13860)))(23)
+    [(24, 13860), (33, 13860)]
+    """
+    fn = _SUCCESSOR_FUNCTIONS.get(pairs)
+    if fn is None:
+        if len(_SUCCESSOR_FUNCTIONS) < _MAX_COMPILED:
+            body = ", ".join(f"(s + {int(off)}, {int(c)})" for off, c in pairs)
+            fn = eval(f"lambda s: [{body}]")  # (only integers in the source)
+        else:
+            def fn(s, pairs=pairs):
+                return [(s + off, c) for off, c in pairs]
+        _SUCCESSOR_FUNCTIONS[pairs] = fn
+    return fn
+
+
+def plain_successor_functions(width: int) -> list:
+    """For each of the 256 move masks, the successors of a free-terrain cell with those
+    moves, as a function of its state id (:func:`successor_function`).
+
+    Examples
+    --------
+    >>> east_and_south = 1 | 4  # bits 0 and 2 of MOVES: (1, 0) and (0, 1)
+    >>> plain_successor_functions(10)[east_and_south](23)
+    [(24, 13860), (33, 13860)]
+    """
+    offsets = [dy * width + dx for dx, dy in MOVES]
+    return [successor_function(tuple((offsets[d], BASE_COSTS[d]) for d in range(8)
+                                     if mask >> d & 1)) for mask in range(256)]
+
+
 class GridGraph:
     """The 8-connected grid graph of a cost map.
 
@@ -104,13 +153,14 @@ class GridGraph:
         self.num_states = self.width * self.height
         #: state-id offset of each move: the same everywhere on the map
         self.offsets = tuple(dy * w + dx for dx, dy in MOVES)
-        # the successors, as (offset, cost), of a cell with free-terrain edges, per mask
-        self._move_sets = [tuple((self.offsets[d], BASE_COSTS[d]) for d in range(8)
-                                 if mask >> d & 1) for mask in range(256)]
+        # the successors of a cell with free-terrain edges, as a function of s, per mask
+        self._move_sets = plain_successor_functions(w)
         mask, plain = self._masks(costmap.cost)
         self._mask = bytearray(mask.tobytes())    # one byte per cell: which moves exist
         self._plain = bytearray(plain.tobytes())  # 1 where every edge costs the free price
-        self._priced = {}  # successor lists of the other cells, computed on first use
+        # successor functions of the other cells, found on first use (None: not yet)
+        self._priced = [None] * self.num_states
+        self._edge_costs = {}  # (m_a, m_b, move) -> edge_cost_between(m_a, m_b, move)
 
     # -- construction -----------------------------------------------------------------
     @classmethod
@@ -160,22 +210,31 @@ class GridGraph:
             plain = plain and cost[ty, tx] == 1.0
         return mask, int(plain)
 
-    def _priced_successors(self, s: int) -> list:
-        """Successor list of a cell next to dangerous terrain, its costs from the multipliers."""
+    def _priced_function(self, s: int):
+        """The successor function of a cell next to dangerous terrain, its costs from the
+        multipliers (:func:`successor_function`)."""
         item = self.costmap.cost.item  # the multiplier of a state, as a Python float
         m_s, mask = item(s), self._mask[s]
-        return [(s + off, edge_cost_between(m_s, item(s + off), d))
-                for d, off in enumerate(self.offsets) if mask >> d & 1]
+        known = self._edge_costs  # a map has few distinct multipliers: price each pair once
+        pairs = []
+        for d, off in enumerate(self.offsets):
+            if mask >> d & 1:
+                key = (m_s, item(s + off), d)
+                c = known.get(key)
+                if c is None:
+                    c = known[key] = edge_cost_between(*key)
+                pairs.append((off, c))
+        return successor_function(tuple(pairs))
 
     # -- the graph interface ------------------------------------------------------------
     def successors(self, s: int) -> list:
-        """``(neighbour, cost)`` pairs of the edges leaving ``s`` (do not modify the list)."""
+        """``(neighbour, cost)`` pairs of the edges leaving ``s``, a new list each call."""
         if self._plain[s]:
-            return [(s + off, c) for off, c in self._move_sets[self._mask[s]]]
-        succ = self._priced.get(s)
-        if succ is None:
-            succ = self._priced[s] = self._priced_successors(s)
-        return succ
+            return self._move_sets[self._mask[s]](s)
+        fn = self._priced[s]
+        if fn is None:
+            fn = self._priced[s] = self._priced_function(s)
+        return fn(s)
 
     #: ``(neighbour, cost)`` pairs of the edges entering ``s``: costs are symmetric, so
     #: they are the edges leaving ``s``, reversed.
@@ -206,11 +265,13 @@ class GridGraph:
         """
         gy, gx = divmod(goal, self.width)
         width, straight, extra = self.width, STRAIGHT_COST, DIAGONAL_COST - STRAIGHT_COST
+        # |x - gx| of every column and |y - gy| of every row, looked up instead of computed
+        DX = [abs(x - gx) for x in range(self.width)]
+        DY = [abs(y - gy) for y in range(self.height)]
 
         def h(s: int) -> int:
-            y, x = divmod(s, width)
-            dx = x - gx if x > gx else gx - x
-            dy = y - gy if y > gy else gy - y
+            dx = DX[s % width]
+            dy = DY[s // width]
             # straight * max + (diagonal - straight) * min, the octile distance
             return straight * dx + extra * dy if dx > dy else straight * dy + extra * dx
         return h
@@ -321,7 +382,7 @@ class GridGraph:
         for u in touched:
             y, x = divmod(u, w)
             self._mask[u], self._plain[u] = self._cell_mask(x, y)
-            self._priced.pop(u, None)
+            self._priced[u] = None
             old, new = dict(before[u]), dict(self.successors(u))
             for v in old.keys() | new.keys():
                 a, b = old.get(v, INF), new.get(v, INF)

@@ -26,18 +26,28 @@ from .course import load_small_course
 
 @dataclass(frozen=True)
 class LaneCar:
-    """A scripted car driving along a chain of RNDF lanes at a constant speed [edu].
+    """A scripted car driving along a chain of RNDF lanes [edu].
 
-    It starts at station ``s0`` (m) of the first lane's centre-line, drives at
-    ``speed`` (m/s) and ignores stop signs and everything else (a script, not a driver).
+    It starts at station ``s0`` (m) of the chain's centre-line and drives at ``speed``
+    (m/s), ignoring everything else (a script, not a driver). With ``stop_s`` it stops
+    there (its footprint centre at that station) and waits ``wait`` seconds before driving
+    on: a car with precedence at a stop line, when it gets there before Boss. With
+    ``trigger = (x, y, r)`` its clock starts only once Boss's front is within ``r`` metres
+    of ``(x, y)`` (the stack logs when); before that the car is not on the course.
 
     Attributes
     ----------
     track_id : int
     lanes : tuple of str
-        RNDF lane ids, in driving order (joined end to start).
+        RNDF lane ids, in driving order. Consecutive lanes are joined from the first
+        lane's waypoint ``via[i]`` (an exit) to the next lane's entry ``via[i]``'s
+        destination; without ``via``, end to start.
     s0, speed : float
     length, width : float
+    stop_s, wait : float or None, float
+    trigger : (x, y, r) or None
+    via : tuple of (exit, entry) waypoint ids, optional
+        Where the chain leaves each lane and enters the next (mid-lane exits).
     """
 
     track_id: int
@@ -46,16 +56,48 @@ class LaneCar:
     speed: float
     length: float = 4.8
     width: float = 1.9
+    stop_s: float | None = None
+    wait: float = 0.0
+    trigger: tuple | None = None
+    via: tuple = ()
 
     def path(self, network) -> Lane:
-        pts = [w.xy for lid in self.lanes for w in network.lanes[lid].waypoints]
+        """The chain's centre-line (a Lane)."""
+        pts = []
+        for i, lid in enumerate(self.lanes):
+            ids = [w.id for w in network.lanes[lid].waypoints]
+            a = 0
+            if i > 0 and i - 1 < len(self.via):
+                a = ids.index(self.via[i - 1][1])
+            b = len(ids)
+            if i < len(self.via):
+                b = ids.index(self.via[i][0]) + 1
+            pts += [network.xy(w) for w in ids[a:b]]
         keep = [pts[0]] + [p for a, p in zip(pts, pts[1:]) if math.dist(a, p) > 1e-6]
         return Lane(keep, lane_id=self.lanes[0])
 
-    def pose(self, network, t: float) -> tuple:
-        """Footprint centre and heading at time ``t``: ``(x, y, theta)``."""
+    def station(self, t: float) -> tuple:
+        """``(station, speed)`` along the chain ``t`` seconds after the car's clock
+        started."""
+        s = self.s0 + self.speed * t
+        if self.stop_s is None or s <= self.stop_s or self.speed <= 0:
+            return s, self.speed
+        t_arrive = (self.stop_s - self.s0) / self.speed
+        if t < t_arrive + self.wait:
+            return self.stop_s, 0.0
+        return self.stop_s + self.speed * (t - t_arrive - self.wait), self.speed
+
+    def arrival_time(self) -> float | None:
+        """Seconds after its clock starts when the car reaches ``stop_s`` (None: no stop)."""
+        if self.stop_s is None or self.speed <= 0:
+            return None
+        return max(self.stop_s - self.s0, 0.0) / self.speed
+
+    def pose(self, network, t: float, t0: float = 0.0) -> tuple:
+        """Footprint centre and heading at time ``t`` when the clock started at ``t0``:
+        ``(x, y, theta)``."""
         lane = self.path(network)
-        x, y, th = lane.pose_at(self.s0 + self.speed * t)
+        x, y, th = lane.pose_at(self.station(t - t0)[0])
         return float(x), float(y), float(th)
 
 
@@ -70,30 +112,34 @@ class Scenario:
     obstacles : list of Box
         Static obstacles (world metres).
     cars : list of ScriptedCar
-        Cars at the four-way stop (their script: arrival, departure).
-    geo : FourWayStop
-        The intersection geometry, about ``center``.
-    center : (float, float)
-        Intersection centre (m).
+        Cars at the small course's four-way stop (their script: arrival, departure).
+    geo : FourWayStop or None
+        The small course's intersection geometry, about ``center`` (None on an RNDF
+        whose intersections the stack reads from its stop lines and exits).
+    center : (float, float) or None
+        That intersection's centre (m).
     start_lane : str
         RNDF lane Boss starts on, at station ``start_station`` (m), standing.
     lane_cars : list of LaneCar
         Cars that drive along lanes of the network (a lead car, say).
     lane_width_m : float
     name : str
+    t_budget : float or None
+        Simulated seconds the mission must be completed in (None: not stated).
     """
 
     network: object
     mission: object
     obstacles: list
     cars: list
-    geo: FourWayStop
-    center: tuple
+    geo: FourWayStop | None
+    center: tuple | None
     start_lane: str = "1.1"
     start_station: float = 2.0
     lane_width_m: float = 3.9624
     name: str = "small course"
     lane_cars: list = field(default_factory=list)
+    t_budget: float | None = None
 
 
 def small_scenario(obstacle: str = "lane", car_arrive: float = 10.0, car_depart: float = 19.0,

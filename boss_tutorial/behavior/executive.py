@@ -198,6 +198,9 @@ class Observation:
         The mission planner's value function says turn around.
     oncoming_conflict : bool
         An oncoming track is predicted inside Boss's lane within T_def (design choices §7.7).
+    pass_lane : int or None
+        An adjacent lane running the same way that a slower lead vehicle may be passed
+        in (room left to pass and come back), when there is one [edu].
     planner_status : str
         ``"OK"``, ``"SLOW"`` or ``"BLOCKED"`` from the motion planner.
     goal_reached : bool
@@ -220,6 +223,7 @@ class Observation:
     zone_has_spot: bool = True
     u_turn: bool = False
     oncoming_conflict: bool = False
+    pass_lane: int | None = None
     planner_status: str = "OK"
     goal_reached: bool = False
 
@@ -238,6 +242,8 @@ class Observation:
         _lane_index("lane", self.lane)
         if self.preferred_lane is not None:
             _lane_index("preferred_lane", self.preferred_lane)
+        if self.pass_lane is not None:
+            _lane_index("pass_lane", self.pass_lane)
         _hashable("edge", self.edge)
         for name in ("zone_ahead", "zone_has_spot", "u_turn", "oncoming_conflict",
                      "goal_reached"):
@@ -375,6 +381,10 @@ class ExecutiveParams:
         scripted four-way stop uses too.
     T_stopped : float
         A lead vehicle stopped this long (not queued) is passed (s; default 10).
+    pass_below : float
+        A moving lead vehicle slower than this fraction of the speed limit is passed by
+        a lane change into ``Observation.pass_lane`` when the gap there allows it
+        (default 0.6) [edu].
     t_stuck, min_progress : float
         Error recovery triggers below ``min_progress`` m of progress in ``t_stuck`` s.
     lookahead : float
@@ -398,6 +408,7 @@ class ExecutiveParams:
     v_stopped: float = 0.1
     t_stop: float = FULL_STOP_S
     T_stopped: float = 10.0
+    pass_below: float = 0.6
     t_stuck: float = 10.0
     min_progress: float = 1.0
     lookahead: float = 50.0
@@ -510,6 +521,13 @@ class BehavioralExecutive:
             if wants_lane and self._merge(obs).feasible:
                 self.target_lane = obs.preferred_lane
                 return self._go(S.LANE_CHANGE, obs, "better lane and the gap is ok")
+            lead = obs.lead
+            if (obs.pass_lane is not None and obs.pass_lane != obs.lane and not lead.queued
+                    and p.v_stopped <= lead.speed < p.pass_below * obs.speed_limit
+                    and self._merge(obs).feasible):
+                self.target_lane = obs.pass_lane
+                return self._go(S.LANE_CHANGE, obs, f"lead at {lead.speed:.1f} m/s, below "
+                                f"{p.pass_below:g} x the limit: pass by a lane change")
         elif st == S.LANE_CHANGE:
             if obs.lane == self.target_lane or obs.goal_reached:
                 return self._go(S.LANE_KEEP, obs, "lane change done")

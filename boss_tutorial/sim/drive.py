@@ -63,7 +63,7 @@ class MotionGlue:
         stop_at = None
         if goal.kind == "stop_line" and sp is not None:
             stop_at = sp
-        elif self._dead_end(lane):
+        elif self._dead_end(lane_id):
             # [edu] the road ends: stop with the front bumper 0.5 m before its end
             stop_at = lane.length - (vp.length_m - vp.rear_overhang_m) - 0.5
         if stop_at is not None and stop_at - s_on < params.L_max_m:
@@ -103,6 +103,8 @@ class MotionGlue:
         why there is none."""
         ego = self.ego
         rec = action.recovery
+        if action.goal.kind in ("zone_pose", "parking_spot", "zone_exit"):
+            return self._zone_goal(action)
         if action.goal.kind == "u_turn" or (rec is not None and rec.spec.name == "U-turn"):
             opp = [lid for lid in self._segment_lanes(self.lane_id)
                    if not self._same_direction(lid, self.lane_id)]
@@ -126,6 +128,12 @@ class MotionGlue:
         if goal is None:
             self.committed = None
             return "lattice", "BLOCKED", why, None, None
+        if action.goal.kind in ("zone_pose", "parking_spot", "zone_exit") and \
+                math.dist(goal[:2], self.ego.pose[:2]) < 0.75 and \
+                abs(_wrap(goal[2] - self.ego.theta)) < 0.2:
+            # already there (a spot right at the zone's entry): a plan of no move
+            self.committed = [key, np.array([[*self.ego.pose, 1.0]] * 2), 1]
+            return "lattice", "OK", "at the zone goal already", None, None
         if isinstance(goal, tuple) and goal and goal[0] == "uturn":
             lane = self.lanes[self.lane_id]
             try:

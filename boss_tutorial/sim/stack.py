@@ -69,7 +69,11 @@ from ..world.evidence import project_many
 from ..world.tracker import SensorParams, Tracker, TrackerParams, simulate_detections
 from ..world.tracks import Lane, Track, predict
 from .drive import MotionGlue
+from .intersections import find_intersections
 from .localise import RoadLocalisation, _wrap
+from .roadmap import road_map
+from .world import WorldGlue
+from .zone import ZoneGlue
 from .record import CycleRecord, StackRun
 from .scenario import Scenario, blocked_road_scenario, lead_car_scenario, small_scenario
 
@@ -122,6 +126,9 @@ class StackParams:
     tracker : TrackerParams
     seed : int
         Seed of the detector's noise, misses and false alarms (runs are repeatable).
+    pass_room_m : float
+        A slower lead car is passed by a lane change only with this much road left on
+        both lanes (m).
     confirm_s : float
         With the tracker, static obstacles enter the cost map from an
         :class:`~boss_tutorial.world.evidence.EvidenceGrid` of simulated range returns:
@@ -146,9 +153,10 @@ class StackParams:
     tracker: TrackerParams = TrackerParams()
     seed: int = 0
     confirm_s: float = 1.0
+    pass_room_m: float = 90.0
 
 
-class Stack(RoadLocalisation, MotionGlue):
+class Stack(RoadLocalisation, WorldGlue, ZoneGlue, MotionGlue):
     """The integration loop on one scenario. Call :meth:`step` or use :func:`run_stack`."""
 
     def __init__(self, scenario: Scenario, params: StackParams | None = None):
@@ -172,19 +180,21 @@ class Stack(RoadLocalisation, MotionGlue):
                       for lid, ln in net.lanes.items()}
         self.planner = MissionPlanner(net, scenario.mission)
         self.executive = BehavioralExecutive(report_blockage=self._executive_blockage)
-        # static world: the road (curbs lethal) and, per obstacle, its cells
-        connectors = [Lane([net.xy(e.src), net.xy(e.dst)]) for e in net.exits]
-        # [edu] a 1 m shoulder on each side of the road before the curb (lethal)
-        self.road = road_costmap(list(self.lanes.values()) + connectors,
-                                 self.W + 2 * self.p.shoulder_m,
-                                 resolution_m=self.p.resolution_m, pad_m=4.0)
-        shape = self.road.cost.shape
-        self.obstacle_cells = [rasterize(ob, shape, self.road.resolution, self.road.origin)
-                               for ob in scenario.obstacles]
+        # static world: the road's geometry (its cost map is made window by window) and
+        # the evidence grid (only the cells hit are stored)
+        self.roadmap = road_map(net, self.W, self.p.shoulder_m, self.p.resolution_m)
         self.obstacle_polys = [ob.polygon().vertices for ob in scenario.obstacles]
-        self.evidence = EvidenceGrid(shape, self.road.resolution, self.road.origin,
+        self.evidence = EvidenceGrid(None, self.p.resolution_m, (0.0, 0.0),
                                      confirm_s=self.p.confirm_s)
-        self._confirmed = self.evidence.confirmed()
+        self.intersections = find_intersections(net) if scenario.geo is None else []
+        self._intersection_of = {w: x for x in self.intersections for w in x.stops}
+        self.car_clock: dict = {}        # scripted car -> when its script started
+        self._wp_index: dict = {}
+        self._chain_cache: dict = {}
+        self._exit_taken = None          # the exit Boss took last (for blockage reports)
+        self.proceed_from = None         # (lane, stop waypoint) Boss last proceeded from
+        self.zone = None                 # the zone manoeuvre under way (sim.zone)
+        self.station_now = None
         self._lattice = None
         # Boss
         lane = self.lanes[scenario.start_lane]
@@ -211,171 +221,21 @@ class Stack(RoadLocalisation, MotionGlue):
         self._lane_car_paths: dict = {}   # scripted lane car -> its centre-line
         self.uturn_target = None          # the lane a K-turn under way ends in
 
-    # ------------------------------------------------------------------ world
-    def _cars(self, t: float) -> list:
-        """Tracks of the scripted cars at ``t`` (the world model's moving obstacles)."""
-        geo, (cx, cy) = self.sc.geo, self.sc.center
-        tracks = []
-        for car in self.sc.cars:
-            u, v = car.station(t, geo)
-            x, y, th = geo.pose(car.approach, u)
-            x0, y0, _ = geo.pose(car.approach, -200.0)
-            x1, y1, _ = geo.pose(car.approach, 200.0)
-            path = Lane([(x0 + cx, y0 + cy), (x1 + cx, y1 + cy)])
-            tracks.append(Track(car.track_id, (x + cx, y + cy, th), speed=v,
-                                length=geo.car_length, width=geo.car_width,
-                                is_moving=v > 0, lane=path, observed_moving=True))
-        for car in self.sc.lane_cars:
-            x, y, th = car.pose(self.net, t)
-            tracks.append(Track(car.track_id, (x, y, th), speed=car.speed, length=car.length,
-                                width=car.width, is_moving=car.speed > 0,
-                                lane=self._lane_car_paths.setdefault(
-                                    car.track_id, car.path(self.net)),
-                                observed_moving=True))
-        return tracks
-
-    def _perceive(self, t: float) -> tuple:
-        """The world model's moving obstacles at ``t`` and the true ones: ``(tracks,
-        truth)``. With the tracker, the tracks come from detections only."""
-        truth = self._cars(t)
-        if self.p.perception == "perfect":
-            return truth, truth
-        objects = [(tr.id, tr.pose[0], tr.pose[1]) for tr in truth]
-        dets = simulate_detections(self.ego.pose, objects, t, self._rng, self._sensor)
-        tracks = [self._on_lane(tr) for tr in self.tracker.step(t, dets)]
-        return tracks, truth
-
-    def _on_lane(self, tr: Track) -> Track:
-        """The track with the lane it drives along (for its prediction), if any: the
-        nearest lane within half a lane width whose heading agrees within 45 deg."""
-        best, best_d = None, self.W / 2
-        for lane in self.lanes.values():
-            s, d = lane.project(tr.pose[0], tr.pose[1])
-            if abs(d) < best_d and 0 < s < lane.length and \
-                    abs(_wrap(tr.pose[2] - float(lane.heading_at(s)))) < math.pi / 4:
-                best, best_d = lane, abs(d)
-        return replace(tr, lane=best) if best is not None else tr
-
-    def _front(self) -> np.ndarray:
-        vp = self.vehicle
-        d = vp.length_m - vp.rear_overhang_m
-        return np.array([self.ego.x + d * math.cos(self.ego.theta),
-                         self.ego.y + d * math.sin(self.ego.theta)])
-
-    def _visible(self) -> list:
-        f = self._front()
-        return [i for i, poly in enumerate(self.obstacle_polys)
-                if np.min(np.hypot(*(poly - f).T)) <= self.p.sensor_range_m]
-
-    def ego_footprint(self, pose=None) -> np.ndarray:
-        """Boss's footprint polygon at a rear-axle pose (default: now)."""
-        vp = self.vehicle
-        x, y, th = self.ego.pose if pose is None else pose
-        s = vp.length_m / 2 - vp.rear_overhang_m
-        return box_polygon(x + s * math.cos(th), y + s * math.sin(th), th, vp.length_m,
-                           vp.width_m)
-
-    def _costmap_window(self, visible) -> CostMap:
-        """The local cost map the planners get: road and visible obstacles."""
-        cm = self.road
-        r = cm.resolution
-        half = self.p.window_m / 2
-        ahead = half - self.p.window_behind_m      # most of the window lies ahead
-        cx = self.ego.x + ahead * math.cos(self.ego.theta)
-        cy = self.ego.y + ahead * math.sin(self.ego.theta)
-        ix0 = int(np.clip(math.floor((cx - half - cm.origin[0]) / r), 0, cm.width - 1))
-        iy0 = int(np.clip(math.floor((cy - half - cm.origin[1]) / r), 0, cm.height - 1))
-        n = int(round(2 * half / r))
-        ix1, iy1 = min(ix0 + n, cm.width), min(iy0 + n, cm.height)
-        cost = cm.cost[iy0:iy1, ix0:ix1].copy()
-        if self.p.perception == "perfect":
-            for i in visible:
-                cost[self.obstacle_cells[i][iy0:iy1, ix0:ix1]] = np.inf
-        else:
-            cost[self._confirmed[iy0:iy1, ix0:ix1]] = np.inf
-        return CostMap(cost, r, (cm.origin[0] + ix0 * r, cm.origin[1] + iy0 * r))
-
-    def _lanes_blocked_by(self, i: int) -> list:
-        """``(lane, s0, s1, free)`` for every lane obstacle ``i`` leaves less than a car
-        width (+ margins) free in: the station span it covers and the widest free strip
-        (m). Static obstacles do not move, so this is computed once per obstacle."""
-        if i in self._blocking:
-            return self._blocking[i]
-        need = self.vehicle.width_m + 2 * self.onroad_params.static_margin_m
-        pts = fill_polygon(self.obstacle_polys[i], 0.25)
-        h = self.W / 2
-        out = []
-        for lid, lane in self.lanes.items():
-            s, d = project_many(lane, pts)
-            inside = (s > 1e-6) & (s < lane.length - 1e-6) & (np.abs(d) <= h)
-            if not inside.any():
-                continue                           # not in this lane
-            d_in = d[inside]
-            free = max(h - float(d_in.max()), float(d_in.min()) + h)
-            if free < need:
-                out.append((lid, float(s[inside].min()), float(s[inside].max()), free))
-        self._blocking[i] = out
-        return out
-
-    def _detect_blockages(self, visible, events) -> None:
-        """Perfect perception: a visible obstacle that leaves less than a car width (+
-        margins) free in a lane blocks it: report the lane edges within 5 m of it."""
-        need = self.vehicle.width_m + 2 * self.onroad_params.static_margin_m
-        for i in visible:
-            for lid, s0, s1, free in self._lanes_blocked_by(i):
-                self._report_span(lid, s0, s1, free, need, events, f"obstacle {i}")
-
-    def _sense_static(self, events) -> None:
-        """Tracker mode: one scan of range returns into the evidence grid, then the lane
-        blockages its confirmed cells imply, reported to the mission planner."""
-        f = self._front()
-        pts = obstacle_returns(f, self.obstacle_polys, self._rng,
-                               range_m=self.p.sensor_range_m)
-        self.evidence.scan(self.time, pts)
-        self._confirmed = self.evidence.confirmed()      # the cost map reads it too
-        conf = self.evidence.confirmed_points(self._confirmed)
-        need = self.vehicle.width_m + 2 * self.onroad_params.static_margin_m
-        for lid, lane in self.lanes.items():
-            for s0, s1, free in blocked_spans(lane, conf, self.W / 2, need):
-                self._report_span(lid, s0, s1, free, need, events,
-                                  f"an obstacle seen for {self.p.confirm_s:g} s")
-
-    def _report_span(self, lid, s0, s1, free, need, events, what) -> None:
-        """Report the edges of lane ``lid`` within 5 m of span (s0, s1) as blocked."""
-        lane = self.lanes[lid]
-        wps = self.net.lanes[lid].waypoints
-        edges = [(a.id, b.id) for a, b, sa, sb in zip(wps, wps[1:], lane.s, lane.s[1:])
-                 if sb >= s0 - 5.0 and sa <= s1 + 5.0]
-        spans = self.blocked_spans.setdefault(lid, [])
-        if (s0, s1) not in spans:
-            spans.append((s0, s1))
-        new = [e for e in edges if e not in self.reported]
-        for u, v in new:
-            self.planner.report_blockage(u, v, self.time)
-            self.reported.add((u, v))
-        if new:
-            events.append(f"world model: {what} blocks lane {lid} (free {max(free, 0.0):.1f}"
-                          f" m < {need:.1f} m); blockage reported on "
-                          f"{', '.join(f'{u}->{v}' for u, v in new)}")
-
-    def _executive_blockage(self, edge, time) -> None:
-        """Error recovery's report (design choices §7.6) -> the mission planner."""
-        if edge is None or not self.planner.graph.has_edge(*edge):
-            self.pending_events.append(f"behavior: blockage report without a road edge "
-                                       f"({edge!r}) ignored")
-            return
-        self.planner.report_blockage(edge[0], edge[1], time)
-        self.reported.add(tuple(edge))
-        self.pending_events.append(f"behavior: error recovery reported a blockage on "
-                                   f"{edge[0]}->{edge[1]}")
-
     # ------------------------------------------------------------------ mission
     def _mission(self, s: float, events, failures) -> str:
         cp_done = False
         if not self.planner.done:
             cp = self.planner.checkpoint_node(self.planner.k)
             lane = self.net.graph.nodes[cp]["lane"]
-            if lane == self.lane_id:
+            if self.zone is not None and lane == self.zone.spot:
+                # a spot's checkpoint: reached when Boss stands parked in the spot
+                if self.executive.state == State.PARK and self._manoeuvre_done():
+                    cid = self.planner.checkpoints[self.planner.k]
+                    self.planner.arrive(cp)
+                    cp_done = True
+                    events.append(f"checkpoint {cid} reached ({cp}, parked in spot "
+                                  f"{lane}): value function recomputed")
+            elif lane == self.lane_id and self.zone is None:
                 i = [w.id for w in self.net.lanes[lane].waypoints].index(cp)
                 front = s + self.vehicle.length_m - self.vehicle.rear_overhang_m
                 if front >= self.lanes[lane].s[i]:
@@ -387,8 +247,8 @@ class Stack(RoadLocalisation, MotionGlue):
         if self.planner.done:
             if cp_done:
                 events.append("mission complete")
-            return self._next_node(s)
-        node = self._next_node(s)
+            return self._next_node(s) if self.zone is None else self._zone_node()
+        node = self._next_node(s) if self.zone is None else self._zone_node()
         # Boss may stand before a blockage whose edge ends at the next waypoint: routing
         # from that waypoint would start past the blockage and never see it (nor offer the
         # U-turn), so then route from the edge's start, behind Boss.
@@ -441,12 +301,13 @@ class Stack(RoadLocalisation, MotionGlue):
                     lead = LeadVehicle(gap=gap, speed=tr.speed, queued=False)
         # stop line and intersection
         stop_d, view = None, None
-        sp = self._stop_point(self.lane_id)
+        sp = self._stop_point(self.lane_id) if self.zone is None else None
         intersection_state = ex.state.context == "INTERSECTION"
-        if sp is not None and self.lane_id not in self.passed_stop and s <= sp + 1.0:
+        if sp is not None and s <= sp + 1.0:
             stop_d = sp - s
         if stop_d is not None or intersection_state:
-            view = self._intersection_view(tracks)
+            view = (self._intersection_view(tracks) if self.sc.geo is not None
+                    else self._rndf_intersection_view(tracks))
         pref, u_turn = self._preferred_lane(node)
         if ex.state != State.LANE_CHANGE and not self._settled:
             pref = None                        # one manoeuvre at a time
@@ -467,12 +328,27 @@ class Stack(RoadLocalisation, MotionGlue):
             adjacent = tuple(TrackInLane(self.route_s + tl.project(*tr.pose[:2])[0] - s_me,
                                          tr.speed, tr.length, tr.id)
                              for tr in tracks if abs(tl.project(*tr.pose[:2])[1]) < self.W / 2)
-        deadline = max(self.lanes[self.lane_id].length - s, 0.0)
+        pass_lane = None
+        if pref is None and lead is not None and ex.state.context == "ROAD":
+            pass_lane = self._pass_lane(s)
+            if pass_lane is not None:
+                tl = self.lanes[pass_lane]
+                s_me, _ = tl.project(self.ego.x, self.ego.y)
+                adjacent = tuple(TrackInLane(self.route_s + tl.project(*tr.pose[:2])[0] -
+                                             s_me, tr.speed, tr.length, tr.id)
+                                 for tr in tracks
+                                 if abs(tl.project(*tr.pose[:2])[1]) < self.W / 2)
+                pass_lane = self._lane_index(pass_lane)
+        deadline = max(self._lane_end_s(self.lane_id) - s, 0.0)
         goal_reached = False
-        if ex.state == State.PROCEED:
-            prev = [lid for lid in self.passed_stop]
-            goal_reached = (self.lane_id not in prev and s >= vp.rear_overhang_m)
-        elif self.committed is not None and self.committed[2] >= len(self.committed[1]) - 1:
+        if ex.state == State.PROCEED and self.proceed_from is not None:
+            lane0, wp0 = self.proceed_from
+            goal_reached = ((self.lane_id != lane0 and s >= vp.rear_overhang_m) or
+                            (self.lane_id == lane0 and s >= self._wp_station(wp0) +
+                             self._crossing_distance(wp0)))
+        elif ex.state == State.PROCEED:
+            goal_reached = s >= vp.rear_overhang_m
+        elif self._manoeuvre_done():
             # the end of a lattice manoeuvre (also backing up): the executive drives on but
             # keeps its recovery level; only 10 m of progress along the route resets it
             goal_reached = True
@@ -484,6 +360,8 @@ class Stack(RoadLocalisation, MotionGlue):
                            stop_line_distance=stop_d, intersection=view,
                            preferred_lane=pref, adjacent_tracks=adjacent,
                            merge_deadline=deadline, u_turn=u_turn,
+                           zone_ahead=self.zone is None and self._zone_ahead(s),
+                           zone_has_spot=self._zone_has_spot(), pass_lane=pass_lane,
                            planner_status="BLOCKED" if self.status == "BLOCKED" else
                            ("SLOW" if self.status == "SLOW" else "OK"),
                            goal_reached=goal_reached)
@@ -508,6 +386,71 @@ class Stack(RoadLocalisation, MotionGlue):
         return IntersectionView(tuple(sorted(lines.values())), lines.get(self.lane_id, "S"),
                                 tuple(seen), crossing_distance=2 * self.W + 5.1)
 
+    def _rndf_intersection_view(self, tracks) -> IntersectionView | None:
+        """The intersection of Boss's stop line (or the one it proceeds from), read from
+        the RNDF (:mod:`boss_tutorial.sim.intersections`), with the tracks in its
+        waiting areas and its box."""
+        wp = self._stop_wp(self.lane_id)
+        if self.executive.state in (State.PROCEED,) and self.proceed_from is not None:
+            wp = self.proceed_from[1]
+        x = self._intersection_of.get(wp)
+        if x is None:
+            return None
+        seen = []
+        for tr in tracks:
+            fp = tr.footprint()
+            line = next((w for w, poly in x.areas.items() if polygons_overlap(fp, poly)),
+                        None)
+            inside = polygons_overlap(fp, x.box)
+            if line is not None or inside:
+                seen.append(IntersectionTrack(tr.id, line, inside, tr.speed))
+        return IntersectionView(x.stops, wp, tuple(seen),
+                                crossing_distance=self._crossing_distance(wp))
+
+    def _crossing_distance(self, wp: str) -> float:
+        """How far Boss drives from stop waypoint ``wp`` until it has crossed: to the
+        route's next waypoint after it, plus a car length."""
+        nxt = None
+        if wp in self.route:
+            i = self.route.index(wp)
+            nxt = self.route[i + 1] if i + 1 < len(self.route) else None
+        elif self.route and self.planner.graph.has_edge(wp, self.route[0]):
+            nxt = self.route[0]
+        d = math.dist(self.net.xy(wp), self.net.xy(nxt)) if nxt else 2 * self.W
+        return min(d, 30.0) + self.vehicle.length_m
+
+    def _manoeuvre_done(self) -> bool:
+        """The lattice manoeuvre under way has reached its last pose."""
+        return self.committed is not None and self.committed[2] >= len(self.committed[1]) - 1
+
+    def _zone_has_spot(self) -> bool:
+        if self.zone is not None:
+            return self.zone.spot is not None
+        ex = self._zone_entry()
+        visit = self._plan_visit(ex[1]) if ex is not None else None
+        return visit is not None and visit.spot is not None
+
+    def _pass_lane(self, s: float):
+        """A lane Boss may pass a slower lead car in: the adjacent lane of its segment
+        that runs the same way, with room left on both lanes to pass and come back
+        (``pass_room_m``), and no blockage seen in it."""
+        me = self.net.lanes[self.lane_id]
+        room = self.p.pass_room_m
+        if self._lane_end_s(self.lane_id) - s < room:
+            return None
+        for lid in self._segment_lanes(self.lane_id):
+            other = self.net.lanes[lid]
+            if abs(other.number - me.number) != 1 or not self._same_direction(lid,
+                                                                              self.lane_id):
+                continue
+            s_t, d_t = self.lanes[lid].project(self.ego.x, self.ego.y)
+            if self.lanes[lid].length - s_t < room or abs(d_t) > 2.5 * self.W:
+                continue
+            if self.blocked_spans.get(lid):
+                continue
+            return lid
+        return None
+
     # ------------------------------------------------------------------ one cycle
     def step(self) -> CycleRecord:
         """Run one cycle and append its record to :attr:`log`."""
@@ -516,6 +459,7 @@ class Stack(RoadLocalisation, MotionGlue):
         t = self.time
         ego0 = (self.ego.x, self.ego.y, self.ego.theta, self.ego.kappa, self.ego.v)
         # world
+        self._triggers(t, events)
         tracks, truth = self._perceive(t)
         predictions = [predict(tr, 6.0, 0.5) for tr in tracks]
         visible = self._visible()
@@ -525,7 +469,8 @@ class Stack(RoadLocalisation, MotionGlue):
             self._sense_static(events)
         costmap = self._costmap_window(visible)
         # localisation + mission
-        s, d = self._localise(events)
+        s, d = self._localise(events) if self.zone is None else self._zone_station()
+        self.station_now = s
         self._settled = (abs(d) <= self.p.settle_m and abs(_wrap(
             self.ego.theta - float(self.lanes[self.lane_id].heading_at(max(s, 0.0))))) < 0.1)
         if self.k == 0:
@@ -546,9 +491,13 @@ class Stack(RoadLocalisation, MotionGlue):
                             reason="executive failed: stop")
         for _, a, b, why in self.executive.log[n_before:]:
             events.append(f"behavior: {a} -> {b} ({why})")
-        if action.state == State.PROCEED and self.lane_id not in self.passed_stop \
-                and self._stop_point(self.lane_id) is not None:
-            self.passed_stop.add(self.lane_id)
+        if action.state == State.PROCEED and self.executive.log[n_before:]:
+            wp = self._stop_wp(self.lane_id)
+            if wp is not None:
+                self.passed_stop.add(wp)
+                self.proceed_from = (self.lane_id, wp)
+        for _, a, b, _why in self.executive.log[n_before:]:
+            self._zone_events(str(a), str(b), events)
         pending = self.pending_events
         events += pending
         self.pending_events = []

@@ -81,9 +81,14 @@ def obstacle_returns(sensor_xy, polygons, rng: np.random.Generator, *, range_m: 
 class EvidenceGrid:
     """Per-cell hit counts over scans, with a confirmation time.
 
+    Only the cells that were hit are stored (a dict), so the grid may be unbounded: a
+    course a kilometre across costs what its obstacles' surfaces cost.
+
     Parameters
     ----------
-    shape : (rows, cols)
+    shape : (rows, cols) or None
+        With a shape, points outside it are ignored and :meth:`confirmed` is a mask of
+        that shape; ``None``: unbounded (ask for a window with :meth:`confirmed_window`).
     resolution : float
         Cell size (m).
     origin : (x, y)
@@ -101,12 +106,15 @@ class EvidenceGrid:
             raise ValueError(f"confirm_s must be a number >= 0, got {confirm_s!r}")
         if isinstance(min_hits, bool) or not isinstance(min_hits, int) or min_hits < 1:
             raise ValueError(f"min_hits must be an integer >= 1, got {min_hits!r}")
+        if not (isinstance(resolution, (int, float)) and math.isfinite(resolution)
+                and resolution > 0):
+            raise ValueError(f"resolution must be a positive number, got {resolution!r}")
+        self.shape = None if shape is None else (int(shape[0]), int(shape[1]))
         self.resolution = float(resolution)
         self.origin = (float(origin[0]), float(origin[1]))
         self.confirm_s, self.min_hits = float(confirm_s), min_hits
-        self.hits = np.zeros(shape, dtype=np.int32)
-        self.first = np.full(shape, np.inf)
-        self.last = np.full(shape, -np.inf)
+        self.cells: dict = {}          # (row, col) -> [hits, first time, last time]
+        self.confirmed_cells: set = set()   # a confirmed cell stays confirmed
 
     def scan(self, time: float, points: np.ndarray) -> None:
         """Add one scan's points (each cell counts once per scan)."""
@@ -114,23 +122,53 @@ class EvidenceGrid:
             return
         ix = np.floor((points[:, 0] - self.origin[0]) / self.resolution).astype(int)
         iy = np.floor((points[:, 1] - self.origin[1]) / self.resolution).astype(int)
-        ok = (ix >= 0) & (iy >= 0) & (ix < self.hits.shape[1]) & (iy < self.hits.shape[0])
-        cells = np.unique(np.column_stack([iy[ok], ix[ok]]), axis=0)
-        if len(cells) == 0:
-            return
-        r, c = cells[:, 0], cells[:, 1]
-        self.hits[r, c] += 1
-        self.first[r, c] = np.minimum(self.first[r, c], time)
-        self.last[r, c] = time
+        ok = np.ones(len(ix), dtype=bool)
+        if self.shape is not None:
+            ok = (ix >= 0) & (iy >= 0) & (ix < self.shape[1]) & (iy < self.shape[0])
+        for r, c in {(int(a), int(b)) for a, b in zip(iy[ok], ix[ok])}:
+            rec = self.cells.get((r, c))
+            if rec is None:
+                rec = self.cells[(r, c)] = [0, time, time]
+            rec[0] += 1
+            rec[2] = time
+            if rec[0] >= self.min_hits and rec[2] - rec[1] >= self.confirm_s - 1e-9:
+                self.confirmed_cells.add((r, c))
+
+    @property
+    def hits(self) -> np.ndarray:
+        """Hit counts as an array of the grid's shape (a bounded grid only)."""
+        if self.shape is None:
+            raise ValueError("an unbounded EvidenceGrid has no hits array; read .cells")
+        out = np.zeros(self.shape, dtype=np.int32)
+        for (r, c), rec in self.cells.items():
+            out[r, c] = rec[0]
+        return out
 
     def confirmed(self) -> np.ndarray:
-        """Boolean mask of the confirmed obstacle cells."""
-        return (self.hits >= self.min_hits) & (self.last - self.first >= self.confirm_s - 1e-9)
+        """Boolean mask of the confirmed obstacle cells (a bounded grid only)."""
+        if self.shape is None:
+            raise ValueError("an unbounded EvidenceGrid has no shape: use confirmed_window")
+        return self.confirmed_window(0, 0, self.shape[1], self.shape[0])
+
+    def confirmed_window(self, ix0: int, iy0: int, width: int, height: int) -> np.ndarray:
+        """Mask (height, width) of the confirmed cells in columns ``ix0 ..`` and rows
+        ``iy0 ..``."""
+        out = np.zeros((height, width), dtype=bool)
+        for r, c in self.confirmed_cells:
+            if iy0 <= r < iy0 + height and ix0 <= c < ix0 + width:
+                out[r - iy0, c - ix0] = True
+        return out
 
     def confirmed_points(self, mask: np.ndarray | None = None) -> np.ndarray:
-        """Centres (n, 2) of the confirmed cells (of ``mask``, when given)."""
-        iy, ix = np.nonzero(self.confirmed() if mask is None else mask)
+        """Centres (n, 2) of the confirmed cells (of ``mask``, a bounded grid's mask,
+        when given)."""
         r = self.resolution
+        if mask is not None:
+            iy, ix = np.nonzero(mask)
+        elif self.confirmed_cells:
+            iy, ix = np.array(sorted(self.confirmed_cells)).T
+        else:
+            return np.zeros((0, 2))
         return np.column_stack([self.origin[0] + (ix + 0.5) * r, self.origin[1] + (iy + 0.5) * r])
 
 

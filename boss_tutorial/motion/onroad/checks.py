@@ -174,8 +174,23 @@ class StaticWorld:
         cx = poses[:, 0] + shift * np.cos(poses[:, 2])
         cy = poses[:, 1] + shift * np.sin(poses[:, 2])
         ix, iy, inside = self.cell_of(cx, cy)
+        slack = self.costmap.resolution * math.sqrt(2)
         r_out = math.hypot(fp.length / 2 + margin, fp.width / 2 + margin)
-        near = ~inside | (self.distance[iy, ix] < r_out + self.costmap.resolution * math.sqrt(2))
+        near = ~inside | (self.distance[iy, ix] < r_out + slack)
+        # In a narrow lane every pose is "near" a curb by the circle around the whole
+        # footprint; three smaller circles cover it too (its thirds along its length), and
+        # a pose whose three circles are each clear of every lethal cell is clear (exact,
+        # with the same slack): only the rest is rasterised.
+        n = 3
+        L, Wd = fp.length + 2 * margin, fp.width + 2 * margin
+        r_part = math.hypot(L / (2 * n), Wd / 2)
+        clear = np.ones(len(poses), dtype=bool)
+        for j in range(n):
+            u = -L / 2 + L * (j + 0.5) / n           # along the footprint from its centre
+            jx, jy, ok = self.cell_of(cx + u * np.cos(poses[:, 2]),
+                                      cy + u * np.sin(poses[:, 2]))
+            clear &= ok & (self.distance[jy, jx] >= r_part + slack)
+        near &= ~clear
         for k in np.flatnonzero(near):
             poly = box_polygon(cx[k], cy[k], poses[k, 2], fp.length + 2 * margin,
                                fp.width + 2 * margin)

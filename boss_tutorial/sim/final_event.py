@@ -15,7 +15,7 @@ must show allows, on the west and middle of the course::
         Main Circle again, George Blvd (6.1 -> 6.2), Montana St, Utah St north to the
         Washington St four-way stop (cars with precedence), right turn
     short mission: on along Sabre Blvd, South Nevada, Washington St east to the same
-        four-way stop from the west (cars with precedence), checkpoint 20
+        four-way stop from the west (the same two cars with precedence), checkpoint 20
     full mission: Washington St (checkpoints 20, 89), the Carolina Ave four-way stop
         (a car with precedence), checkpoints 30, 32, Texas Ave (79), the Texas Ave /
         Idaho St three-way stop, Idaho St (36)
@@ -108,18 +108,19 @@ def final_event_scenario(short: bool = False, checkpoints=None) -> Scenario:
         LaneCar(32, ("7.1", "3.1"), 75.0, 6.0, via=(("7.1.6", "3.1.5"),),
                 trigger=_near(net, "3.1.4", 25.0)),
     ]
+    # Washington St / Utah St: a car from the north (14.1, straight on south) and one from
+    # the east (11.2, straight on west) are at their stop lines before Boss, who comes from
+    # the west (short mission) or the south (full mission)
+    four_way = "11.1.4" if short else "14.2.11"
+    trig = _near(net, four_way, 75.0)
+    cars += [
+        _stop_car(net, 41, ("14.1",), (), "14.1.11", lead_m=10.0, speed=5.0, wait=12.0,
+                  trigger=trig),
+        _stop_car(net, 42, ("11.2",), (), "11.2.23", lead_m=8.0, speed=5.0, wait=16.0,
+                  trigger=trig),
+    ]
     obstacles = []
-    if short:
-        # Washington St / Utah St from the west (stop 11.1.4): cars from the north (14.1)
-        # and the east (11.2) are at their lines first
-        trig = _near(net, "11.1.4", 75.0)
-        cars += [
-            _stop_car(net, 41, ("14.1",), (), "14.1.11", lead_m=12.0, speed=5.0, wait=3.5,
-                      trigger=trig),
-            _stop_car(net, 42, ("11.2", "14.1"), (("11.2.23", "14.1.12"),), "11.2.23",
-                      lead_m=8.0, speed=5.0, wait=7.0, trigger=trig),
-        ]
-    else:
+    if not short:
         # a barrier across both lanes of Sabre Blvd past checkpoint 2
         lane = net.lanes["7.2"]
         pts = np.array([w.xy for w in lane.waypoints])
@@ -132,18 +133,9 @@ def final_event_scenario(short: bool = False, checkpoints=None) -> Scenario:
         W = lane.width_m
         cx, cy = x - W / 2 * math.sin(th), y + W / 2 * math.cos(th)
         obstacles.append(Box(float(cx), float(cy), th, 1.5, 2 * W + 1.0))
-        # Washington St / Utah St from the south (stop 14.2.11): cars from the west
-        # (11.1) and the north (14.1) are at their lines first
-        trig = _near(net, "14.2.11", 75.0)
-        cars += [
-            _stop_car(net, 41, ("11.1",), (), "11.1.4", lead_m=12.0, speed=5.0, wait=3.5,
-                      trigger=trig),
-            _stop_car(net, 42, ("14.1", "11.2"), (("14.1.11", "11.2.24"),), "14.1.11",
-                      lead_m=8.0, speed=5.0, wait=7.0, trigger=trig),
-            # Washington St / Carolina Ave: a car from the south (12.2) first
-            _stop_car(net, 43, ("12.2",), (), "12.2.12", lead_m=10.0, speed=5.0, wait=3.5,
-                      trigger=_near(net, "11.1.17", 75.0)),
-        ]
+        # Washington St / Carolina Ave: a car from the south (12.2, straight on north)
+        cars.append(_stop_car(net, 43, ("12.2",), (), "12.2.12", lead_m=10.0, speed=5.0,
+                              wait=14.0, trigger=_near(net, "11.1.17", 75.0)))
     W = net.lanes["5.1"].width_m
     return Scenario(net, mission, obstacles, [], None, None, start_lane="5.1",
                     start_station=8.0, lane_width_m=W, lane_cars=cars,

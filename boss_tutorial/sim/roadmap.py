@@ -197,6 +197,7 @@ def road_map(net, lane_width_m: float, shoulder_m: float = 1.0,
         back = a.position_at(max(a.s[ia] - corner_m, 0.0))
         ahead = b.position_at(min(b.s[ib] + corner_m, b.length))
         quad = np.array([back, net.xy(e.src), net.xy(e.dst), ahead], dtype=float)
-        if abs(np.cross(quad[1] - quad[0], quad[3] - quad[0])) > 1.0:   # not a straight line
+        u, w = quad[1] - quad[0], quad[3] - quad[0]
+        if abs(u[0] * w[1] - u[1] * w[0]) > 1.0:        # not a straight line
             areas.append(quad)
     return RoadMap(lanes, half, areas, resolution=resolution_m)

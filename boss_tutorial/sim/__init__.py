@@ -14,5 +14,6 @@ from .final_event import final_event_scenario
 from .unknown_terrain import UnitCostGrid, compare_on_random_terrain, run_unknown_terrain, sense
 
 __all__ = ["course_rndf", "load_small_course", "CycleRecord", "Scenario", "Stack",
-           "StackParams", "StackRun", "run_stack", "final_event_scenario", "small_scenario", "blocked_road_scenario",
+           "StackParams", "StackRun", "run_stack", "final_event_scenario", "small_scenario",
+           "blocked_road_scenario",
            "run_unknown_terrain", "sense", "UnitCostGrid", "compare_on_random_terrain"]

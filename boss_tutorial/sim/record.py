@@ -91,7 +91,15 @@ class CycleRecord:
 
 @dataclass
 class StackRun:
-    """A finished run: the scenario, the log and what the layers were left with."""
+    """A finished run: the scenario, the log and what the layers were left with.
+
+    Attributes
+    ----------
+    checkpoints_reached : list of (int, str, float)
+        ``(checkpoint id, waypoint, time)`` of every checkpoint reached, in order.
+    car_clock : dict
+        Scripted car id -> the time its script started (its trigger; 0 without one).
+    """
 
     scenario: Scenario
     log: list
@@ -100,6 +108,28 @@ class StackRun:
     finished: bool
     reason: str
     dt: float
+    checkpoints_reached: list = field(default_factory=list)
+    car_clock: dict = field(default_factory=dict)
+
+    def checkpoint_times(self) -> list:
+        """``(checkpoint id, waypoint, time or None)`` for every checkpoint of the mission,
+        in mission order (None: not reached)."""
+        done = list(self.checkpoints_reached)
+        out = []
+        for i, cid in enumerate(self.planner.checkpoints):
+            if i < len(done):
+                out.append(done[i])
+            else:
+                out.append((cid, self.planner.network.checkpoints[cid], None))
+        return out
+
+    def checkpoint_table(self) -> str:
+        """The checkpoints and when each was reached, one line each."""
+        rows = [f"{'#':>3}  {'checkpoint':>10}  {'waypoint':<10}  {'reached':>9}"]
+        for i, (cid, wp, t) in enumerate(self.checkpoint_times(), start=1):
+            when = f"{t:7.1f} s" if t is not None else "      -  "
+            rows.append(f"{i:>3}  {cid:>10}  {wp:<10}  {when:>9}")
+        return "\n".join(rows)
 
     @property
     def events(self) -> list:

@@ -60,14 +60,11 @@ from ..behavior.executive import LeadVehicle, Observation, State
 from ..behavior.lane_change import TrackInLane
 from ..behavior.precedence import IntersectionTrack
 from ..mission.planner import MissionPlanner
-from ..motion.onroad import CostWeights, EgoState, OnRoadParams, polygons_overlap, road_costmap
+from ..motion.onroad import CostWeights, EgoState, OnRoadParams, polygons_overlap
 from ..motion.vehicle import VehicleParams
-from ..world.costmap import CostMap
-from ..world.inflation import box_polygon, rasterize
-from ..world.evidence import EvidenceGrid, blocked_spans, fill_polygon, obstacle_returns
-from ..world.evidence import project_many
-from ..world.tracker import SensorParams, Tracker, TrackerParams, simulate_detections
-from ..world.tracks import Lane, Track, predict
+from ..world.evidence import EvidenceGrid
+from ..world.tracker import SensorParams, Tracker, TrackerParams
+from ..world.tracks import Lane, predict
 from .drive import MotionGlue
 from .intersections import find_intersections
 from .localise import RoadLocalisation, _wrap
@@ -195,6 +192,7 @@ class Stack(RoadLocalisation, WorldGlue, ZoneGlue, MotionGlue):
         self.proceed_from = None         # (lane, stop waypoint) Boss last proceeded from
         self.zone = None                 # the zone manoeuvre under way (sim.zone)
         self.station_now = None
+        self.checkpoints_reached: list = []
         self._lattice = None
         # Boss
         lane = self.lanes[scenario.start_lane]
@@ -232,6 +230,7 @@ class Stack(RoadLocalisation, WorldGlue, ZoneGlue, MotionGlue):
                 if self.executive.state == State.PARK and self._manoeuvre_done():
                     cid = self.planner.checkpoints[self.planner.k]
                     self.planner.arrive(cp)
+                    self.checkpoints_reached.append((cid, cp, self.time))
                     cp_done = True
                     events.append(f"checkpoint {cid} reached ({cp}, parked in spot "
                                   f"{lane}): value function recomputed")
@@ -241,6 +240,7 @@ class Stack(RoadLocalisation, WorldGlue, ZoneGlue, MotionGlue):
                 if front >= self.lanes[lane].s[i]:
                     cid = self.planner.checkpoints[self.planner.k]
                     self.planner.arrive(cp)
+                    self.checkpoints_reached.append((cid, cp, self.time))
                     cp_done = True
                     events.append(f"checkpoint {cid} reached ({cp}): value function "
                                   f"recomputed")
@@ -557,5 +557,8 @@ def run_stack(scenario: Scenario | None = None, *, t_max: float = 90.0,
     reason = stack.reason or f"time limit {t_max:g} s reached"
     if stack.log and not stack.done:
         stack.log[-1].events.append(f"stopped: {reason}")
+    clock = {car.track_id: stack.car_clock.get(car.track_id, 0.0 if car.trigger is None
+                                               else None)
+             for car in stack.sc.lane_cars}
     return StackRun(stack.sc, stack.log, stack.planner, stack.executive, stack.done, reason,
-                    stack.p.dt)
+                    stack.p.dt, list(stack.checkpoints_reached), clock)

@@ -184,12 +184,17 @@ class StaticWorld:
         n = 3
         L, Wd = fp.length + 2 * margin, fp.width + 2 * margin
         r_part = math.hypot(L / (2 * n), Wd / 2)
+        cm = self.costmap
+        x0, y0 = cm.origin
+        x1, y1 = x0 + cm.width * cm.resolution, y0 + cm.height * cm.resolution
         clear = np.ones(len(poses), dtype=bool)
         for j in range(n):
             u = -L / 2 + L * (j + 0.5) / n           # along the footprint from its centre
-            jx, jy, ok = self.cell_of(cx + u * np.cos(poses[:, 2]),
-                                      cy + u * np.sin(poses[:, 2]))
-            clear &= ok & (self.distance[jy, jx] >= r_part + slack)
+            px, py = cx + u * np.cos(poses[:, 2]), cy + u * np.sin(poses[:, 2])
+            jx, jy, _ = self.cell_of(px, py)
+            within = ((px - r_part > x0) & (px + r_part < x1) & (py - r_part > y0)
+                      & (py + r_part < y1))          # the circle lies inside the map
+            clear &= within & (self.distance[jy, jx] >= r_part + slack)
         near &= ~clear
         for k in np.flatnonzero(near):
             poly = box_polygon(cx[k], cy[k], poses[k, 2], fp.length + 2 * margin,

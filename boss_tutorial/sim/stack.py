@@ -252,8 +252,13 @@ class Stack(RoadLocalisation, WorldGlue, ZoneGlue, MotionGlue):
         # Boss may stand before a blockage whose edge ends at the next waypoint: routing
         # from that waypoint would start past the blockage and never see it (nor offer the
         # U-turn), so then route from the edge's start, behind Boss.
+        # (Not once Boss is past every blockage the world model saw in its lane: after a
+        # U-turn into a lane the same barrier blocks, the edge's start lies behind it.)
         edge = self._edge(node)
-        start = edge[0] if edge is not None and tuple(edge) in self.reported else node
+        spans = self.blocked_spans.get(self.lane_id)
+        before = spans is None or any(s1 >= s for _, s1 in spans)
+        start = edge[0] if edge is not None and tuple(edge) in self.reported and before \
+            else node
         try:
             r = self.planner.route(start, self.time)
         except Exception as err:       # a bug in a layer must not stop the car silently

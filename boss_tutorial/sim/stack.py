@@ -3,10 +3,12 @@
 Spec section 9 (the integration loop, [edu]); lecture slides "Boss and his architecture".
 Every cycle of ``dt`` seconds (0.5 s here, so that a run takes seconds)::
 
-    world    <- scripted cars move; simulated detections -> the tracker's tracks and their
-                predictions; range returns from static obstacles -> evidence grid -> cells
-                confirmed over ``confirm_s`` enter the cost map; a lane they block is a
-                road blockage
+    world    <- scripted cars move (their scripts start on triggers); simulated
+                detections -> the tracker's tracks and their predictions; range returns
+                from static obstacles -> evidence grid -> cells confirmed over
+                ``confirm_s`` enter the cost map; a lane they block is a road blockage.
+                The cost map is a window about Boss (:mod:`.roadmap`: a course a
+                kilometre across is never rasterised whole)
     mission  <- checkpoint reached or blockage reported -> the value function is
                 recomputed (MissionPlanner caches it per cost version); route from the
                 next waypoint (from the current edge's start when that edge is blocked)
@@ -14,6 +16,14 @@ Every cycle of ``dt`` seconds (0.5 s here, so that a run takes seconds)::
     motion   <- on-road planner along the goal lane's centre-line (design choices §4), or the
                 lattice planner / K-turn for lattice goals (design choices §5)
     vehicle  <- the ego follows the chosen trajectory exactly for dt (kinematic) [edu]
+
+The road network may be any RNDF: its intersections are read from its stop lines and
+exits (:mod:`.intersections`; the executive gets the one whose stop line Boss approaches,
+however many there are), exits and stops may lie mid-lane, a route into a zone is driven
+with the lattice planner (:mod:`.zone`: enter, park in the spot, back out, leave), and a
+slower lead car is passed by a lane change when the segment has an adjacent lane the same
+way (``Observation.pass_lane``). :mod:`.final_event` is a mission on the 2007 Final Event
+course.
 
 Nothing here re-implements a layer: :class:`~boss_tutorial.mission.MissionPlanner`,
 :class:`~boss_tutorial.behavior.BehavioralExecutive`, :func:`~boss_tutorial.motion.onroad.plan`,

@@ -236,7 +236,7 @@ def uturn_starts(run) -> list:
 
 
 def draw_mission_map(run, ax=None, *, color_by: str = "state", title: str | None = None,
-                     legend: bool = True):
+                     legend: bool = True, margin_m: float | None = None):
     """The road network and the run on it.
 
     All lanes of the RNDF (arrows: direction), the zones' perimeters and parking spots,
@@ -251,6 +251,9 @@ def draw_mission_map(run, ax=None, *, color_by: str = "state", title: str | None
     color_by : {"state", "speed"}
     title : str, optional
     legend : bool
+    margin_m : float, optional
+        Zoom to the mission (the trace and the checkpoints) plus this margin (m); by
+        default the whole network is shown.
 
     Returns
     -------
@@ -266,6 +269,8 @@ def draw_mission_map(run, ax=None, *, color_by: str = "state", title: str | None
     """
     if color_by not in ("state", "speed"):
         raise ValueError(f"color_by must be 'state' or 'speed', got {color_by!r}")
+    if margin_m is not None and not (isinstance(margin_m, (int, float)) and margin_m >= 0):
+        raise ValueError(f"margin_m must be a distance >= 0 m, got {margin_m!r}")
     if ax is None:
         _, ax = plt.subplots(figsize=(8.0, 8.0))
     sc = run.scenario
@@ -332,6 +337,11 @@ def draw_mission_map(run, ax=None, *, color_by: str = "state", title: str | None
                              label="zone (bars: parking spots)"))
     if legend:
         ax.legend(handles=handles, fontsize=7, loc="best", framealpha=0.9)
+    if margin_m is not None:
+        pts = np.vstack([xy] + [np.reshape(G.nodes[wp]["xy"], (1, 2)) for wp in labels])
+        (x0, y0), (x1, y1) = pts.min(axis=0) - margin_m, pts.max(axis=0) + margin_m
+        ax.set_xlim(x0, x1)
+        ax.set_ylim(y0, y1)
     return ax
 
 

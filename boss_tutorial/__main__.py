@@ -29,6 +29,7 @@ NOTEBOOKS = (
     ("10_on_road_planning", "goals along the centre-line, smooth and sharp trajectories, scoring"),
     ("11_lattice_planning", "the (x, y, theta, v) lattice, its heuristics, AD* in a parking lot"),
     ("12_whole_stack", "mission, behavior and motion planning driving a course together"),
+    ("13_final_event", "a mission on the 2007 Final Event network, replayed from its log"),
 )
 
 

@@ -46,7 +46,7 @@ from ..behavior.executive import State
 from ..motion.vehicle import VehicleParams
 from ..sim.stack import StackParams
 from .animate import make_animation
-from .roads import COLORS, draw_blocked, draw_network
+from .roads import COLORS, draw_blocked, draw_network, draw_zones
 from .stack import CONTEXT_COLORS, STATE_ORDER, draw_cycle
 
 #: Events of the log that tell a mission's story (substrings; the rest is detail).
@@ -193,9 +193,12 @@ def lead_gaps(run, vehicle: VehicleParams | None = None) -> np.ndarray:
     """The true bumper-to-bumper gap (m) from Boss to the nearest car ahead, per cycle.
 
     Measured on the scripted cars' true poses (``true_tracks``, which no layer reads with
-    the tracker): a car counts as ahead when it is in front of Boss's front bumper, within
-    half a lane width of Boss's heading line and heading the same way (within 45 deg).
-    NaN where no car is ahead.
+    the tracker). For a car that drives along lanes (``scenario.lane_cars``) the gap is
+    along its own path (so curves count right): the car is ahead when Boss's front bumper
+    lies within half a lane width of that path, heading along it (within 45 deg), behind
+    the car's centre; the gap is the difference of stations less half the car's length.
+    Any other car counts when it lies ahead within half a lane width of Boss's heading
+    line, heading the same way. NaN where no car is ahead.
 
     Examples
     --------
@@ -207,18 +210,32 @@ def lead_gaps(run, vehicle: VehicleParams | None = None) -> np.ndarray:
     vp = vehicle or VehicleParams()
     front = vp.length_m - vp.rear_overhang_m
     half = run.scenario.lane_width_m / 2
+    net = run.scenario.network
+    paths = {car.track_id: car.path(net) for car in run.scenario.lane_cars}
     out = np.full(len(run.log), np.nan)
+
+    def wrap(a):
+        return (a + math.pi) % (2 * math.pi) - math.pi
+
     for i, r in enumerate(run.log):
         x, y, th = r.ego[:3]
         c, s = math.cos(th), math.sin(th)
         fx, fy = x + front * c, y + front * s
         for tr in r.true_tracks:
-            dx, dy = tr.pose[0] - fx, tr.pose[1] - fy
-            along, across = dx * c + dy * s, -dx * s + dy * c
-            dth = (tr.pose[2] - th + math.pi) % (2 * math.pi) - math.pi
-            gap = along - tr.length / 2
-            if along > 0 and abs(across) < half and abs(dth) < math.pi / 4 and \
-                    not gap >= out[i]:
+            path = paths.get(tr.id)
+            if path is not None:
+                s_f, d_f = path.project(fx, fy)
+                s_c, _ = path.project(tr.pose[0], tr.pose[1])
+                ahead = abs(d_f) < half and abs(wrap(th - float(path.heading_at(s_f)))) \
+                    < math.pi / 4 and s_c > s_f
+                gap = s_c - s_f - tr.length / 2
+            else:
+                dx, dy = tr.pose[0] - fx, tr.pose[1] - fy
+                along, across = dx * c + dy * s, -dx * s + dy * c
+                ahead = along > 0 and abs(across) < half and \
+                    abs(wrap(tr.pose[2] - th)) < math.pi / 4
+                gap = along - tr.length / 2
+            if ahead and not gap >= out[i]:
                 out[i] = gap
     return out
 
@@ -537,8 +554,8 @@ def draw_replay_frame(run, k: int, ax=None, *, minute: Minute | None = None,
                       view_m: float = 90.0, params: StackParams | None = None):
     """One cycle of the replay: :func:`~boss_tutorial.viz.stack.draw_cycle` (road,
     obstacles, route, tracks with their predictions, the chosen trajectory, Boss's
-    footprint) plus the cost-map window (dashed), each track's id and the executive's
-    state as the title.
+    footprint) plus the zones and their parking spots, the cost-map window (dashed), each
+    track's id and the executive's state as the title.
 
     Examples
     --------
@@ -551,6 +568,7 @@ def draw_replay_frame(run, k: int, ax=None, *, minute: Minute | None = None,
     if ax is None:
         _, ax = plt.subplots(figsize=(6.0, 6.4))
     draw_cycle(run, k, ax, view_m=view_m, fan=False, legend=False, events=True)
+    draw_zones(run.scenario.network, ax, zorder=0.5)      # draw_cycle draws lanes only
     r = run.log[k]
     x0, y0, side = costmap_window(r, params)
     ax.add_patch(Rectangle((x0, y0), side, side, fill=False, ls="--", lw=1.0,

@@ -77,13 +77,7 @@ def draw_network(net, ax=None, *, arrows: bool = True, exits: bool = True,
         _, ax = plt.subplots(figsize=(7, 7))
     G = net.graph
     if zones:
-        for zone in net.zones.values():
-            pts = np.array([w.xy for w in zone.perimeter.points])
-            ax.add_patch(Polygon(pts, closed=True, facecolor=COLORS["zone"],
-                                 edgecolor=COLORS["zone_edge"], lw=1.0, zorder=1))
-            spots = [[s.waypoints[0].xy, s.waypoints[1].xy] for s in zone.spots]
-            if spots:
-                ax.add_collection(LineCollection(spots, colors=COLORS["spot"], lw=2.5, zorder=2))
+        draw_zones(net, ax)
     lines = [[w.xy for w in lane.waypoints] for lane in net.lanes.values()]
     ax.add_collection(LineCollection(lines, colors=COLORS["lane"], lw=1.2, zorder=3))
     if exits:
@@ -151,6 +145,20 @@ def draw_network(net, ax=None, *, arrows: bool = True, exits: bool = True,
             handles.append(Patch(facecolor=COLORS["zone"], edgecolor=COLORS["zone_edge"],
                                  label="zone (bars: parking spots)"))
         ax.legend(handles=handles, loc="best", fontsize=8, framealpha=0.9)
+    return ax
+
+
+def draw_zones(net, ax, *, zorder: float = 1):
+    """The zones of a road network: perimeters (light green polygons) and parking spots
+    (short dark bars), under everything drawn above ``zorder``."""
+    for zone in net.zones.values():
+        pts = np.array([w.xy for w in zone.perimeter.points])
+        ax.add_patch(Polygon(pts, closed=True, facecolor=COLORS["zone"],
+                             edgecolor=COLORS["zone_edge"], lw=1.0, zorder=zorder))
+        spots = [[s.waypoints[0].xy, s.waypoints[1].xy] for s in zone.spots]
+        if spots:
+            ax.add_collection(LineCollection(spots, colors=COLORS["spot"], lw=2.5,
+                                             zorder=zorder + 1))
     return ax
 
 

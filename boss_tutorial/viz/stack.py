@@ -58,8 +58,12 @@ def _connectors(run):
     net = run.scenario.network
     out = []
     for e in net.exits:
-        lane = net.lanes[net.graph.nodes[e.src]["lane"]]
-        a, b = np.array(lane.waypoints[-2].xy), np.array(net.xy(e.src))
+        lane = net.lanes.get(net.graph.nodes[e.src].get("lane"))
+        ids = [w.id for w in lane.waypoints] if lane is not None else []
+        if e.src not in ids[1:]:
+            continue            # an exit from a zone's perimeter, or from a lane's start
+        a = np.array(lane.waypoints[ids.index(e.src) - 1].xy)
+        b = np.array(net.xy(e.src))
         c = np.array(net.xy(e.dst))
         u, v = b - a, c - b
         if abs(u[0] * v[1] - u[1] * v[0]) < 1e-3 * np.linalg.norm(u) * np.linalg.norm(v):

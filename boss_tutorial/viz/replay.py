@@ -51,7 +51,8 @@ from .stack import CONTEXT_COLORS, STATE_ORDER, draw_cycle
 
 #: Events of the log that tell a mission's story (substrings; the rest is detail).
 KEY_EVENTS = ("start on lane", "checkpoint", "mission complete", "world model", "blockage",
-              "-> U_TURN", "U_TURN ->", "U-turn from", "-> INTERSECTION.STOP",
+              "entered lane", "now in lane", "zone ", "script:",
+              "-> U_TURN", "U_TURN ->", "-> INTERSECTION.STOP",
               "-> INTERSECTION.PROCEED", "-> ERROR_RECOVERY", "ERROR_RECOVERY ->",
               "-> ROAD.LANE_CHANGE", "-> ROAD.PASS", "-> ROAD.DISTANCE_KEEP", "-> ZONE",
               "COLLISION", "stopped:")
@@ -604,7 +605,8 @@ def animate_minute(run, minute: Minute | None = None, *, max_frames: int = 60,
     >>> from boss_tutorial.sim.stack import blocked_road_scenario, run_stack
     >>> run = run_stack(blocked_road_scenario(), t_max=2.0)
     >>> anim = animate_minute(run, hardest_minute(run, window_s=1.5), max_frames=2)
-    >>> sum(1 for _ in anim.new_saved_frame_seq())
+    >>> from boss_tutorial.viz.animate import jshtml
+    >>> jshtml(anim, dpi=20).count("data:image/jpeg;base64")
     2
     """
     minute = minute if minute is not None else hardest_minute(run)

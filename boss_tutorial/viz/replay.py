@@ -46,7 +46,7 @@ from ..behavior.executive import State
 from ..motion.vehicle import VehicleParams
 from ..sim.stack import StackParams
 from .animate import make_animation
-from .roads import COLORS, draw_blocked, draw_network, draw_zones
+from .roads import COLORS, draw_blocked, draw_exits, draw_network, draw_zones
 from .stack import CONTEXT_COLORS, STATE_ORDER, draw_cycle
 
 #: Events of the log that tell a mission's story (substrings; the rest is detail).
@@ -555,8 +555,8 @@ def draw_replay_frame(run, k: int, ax=None, *, minute: Minute | None = None,
                       view_m: float = 90.0, params: StackParams | None = None):
     """One cycle of the replay: :func:`~boss_tutorial.viz.stack.draw_cycle` (road,
     obstacles, route, tracks with their predictions, the chosen trajectory, Boss's
-    footprint) plus the zones and their parking spots, the cost-map window (dashed), each
-    track's id and the executive's state as the title.
+    footprint) plus the exits (dotted), the zones and their parking spots, the cost-map
+    window (dashed), each track's id and the executive's state as the title.
 
     Examples
     --------
@@ -569,7 +569,9 @@ def draw_replay_frame(run, k: int, ax=None, *, minute: Minute | None = None,
     if ax is None:
         _, ax = plt.subplots(figsize=(6.0, 6.4))
     draw_cycle(run, k, ax, view_m=view_m, fan=False, legend=False, events=True)
-    draw_zones(run.scenario.network, ax, zorder=0.5)      # draw_cycle draws lanes only
+    # draw_cycle draws lanes and straight exits only: turns and zones too, for the Final Event
+    draw_zones(run.scenario.network, ax, zorder=0.5)
+    draw_exits(run.scenario.network, ax, zorder=1.5, lw=1.2)
     r = run.log[k]
     x0, y0, side = costmap_window(r, params)
     ax.add_patch(Rectangle((x0, y0), side, side, fill=False, ls="--", lw=1.0,
@@ -591,7 +593,7 @@ def draw_replay_frame(run, k: int, ax=None, *, minute: Minute | None = None,
 
 
 def animate_minute(run, minute: Minute | None = None, *, max_frames: int = 60,
-                   figsize=(5.6, 6.2), interval: int = 250, view_m: float = 90.0,
+                   figsize=(5.6, 6.0), interval: int = 250, view_m: float = 90.0,
                    params: StackParams | None = None):
     """An animation of ``minute`` (default: :func:`hardest_minute`), at most
     ``max_frames`` frames, one cycle each (:func:`draw_replay_frame`).
@@ -619,7 +621,7 @@ def animate_minute(run, minute: Minute | None = None, *, max_frames: int = 60,
     def update(i):
         ax.clear()
         draw_replay_frame(run, frames[i], ax, minute=minute, view_m=view_m, params=params)
-        fig.subplots_adjust(left=0.13, right=0.97, top=0.9, bottom=0.24)
+        fig.subplots_adjust(left=0.13, right=0.97, top=0.9, bottom=0.2)   # room for events
         return []
 
     return make_animation(fig, update, len(frames), interval)

@@ -81,9 +81,7 @@ def draw_network(net, ax=None, *, arrows: bool = True, exits: bool = True,
     lines = [[w.xy for w in lane.waypoints] for lane in net.lanes.values()]
     ax.add_collection(LineCollection(lines, colors=COLORS["lane"], lw=1.2, zorder=3))
     if exits:
-        segs = [[G.nodes[e.src]["xy"], G.nodes[e.dst]["xy"]] for e in net.exits]
-        ax.add_collection(LineCollection(segs, colors=COLORS["exit"], lw=0.8,
-                                         linestyles=":", zorder=2))
+        draw_exits(net, ax)
     all_xy = np.array([d for _, d in G.nodes(data="xy")])
     extent = max(np.ptp(all_xy[:, 0]), np.ptp(all_xy[:, 1]), 1.0)
     if arrows:
@@ -145,6 +143,16 @@ def draw_network(net, ax=None, *, arrows: bool = True, exits: bool = True,
             handles.append(Patch(facecolor=COLORS["zone"], edgecolor=COLORS["zone_edge"],
                                  label="zone (bars: parking spots)"))
         ax.legend(handles=handles, loc="best", fontsize=8, framealpha=0.9)
+    return ax
+
+
+def draw_exits(net, ax, *, zorder: float = 2, lw: float = 0.8):
+    """The exits of a road network (a lane's or zone's exit waypoint to the entry it leads
+    to) as thin dotted grey lines."""
+    G = net.graph
+    segs = [[G.nodes[e.src]["xy"], G.nodes[e.dst]["xy"]] for e in net.exits]
+    ax.add_collection(LineCollection(segs, colors=COLORS["exit"], lw=lw, linestyles=":",
+                                     zorder=zorder))
     return ax
 
 

@@ -216,3 +216,17 @@ def test_lead_gaps_match_the_cars_own_script():
         assert g == pytest.approx(math.hypot(x - bx, y - by) - 4.1 - car.length / 2,
                                   abs=1e-6)
     assert np.isnan(lead_gaps(run_stack(blocked_road_scenario(), t_max=1.0))).all()
+
+
+def test_a_frame_on_the_final_event_network_draws():
+    # the Final Event's RNDF has exits from zone perimeters and from the middle of lanes:
+    # draw_cycle's straight connectors once looked up a lane for each and raised KeyError
+    from boss_tutorial.sim.final_event import final_event_scenario
+    from boss_tutorial.viz.roads import COLORS
+
+    fe = run_stack(final_event_scenario(short=True), t_max=1.0)
+    ax = draw_replay_frame(fe, 1, view_m=200.0)
+    zone = matplotlib.colors.to_rgba(COLORS["zone"])
+    assert any(p.get_facecolor() == zone for p in ax.patches)        # the start zone
+    assert ax.get_title().startswith("t = 0.5 s")
+    plt.close("all")

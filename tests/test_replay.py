@@ -230,3 +230,32 @@ def test_a_frame_on_the_final_event_network_draws():
     assert any(p.get_facecolor() == zone for p in ax.patches)        # the start zone
     assert ax.get_title().startswith("t = 0.5 s")
     plt.close("all")
+
+
+@settings(max_examples=30, deadline=None)
+@given(st.floats(20.0, 200.0), st.floats(0.05, 1.0), st.floats(-0.3, 0.3))
+def test_lead_gap_is_measured_along_a_curved_road(R, arc, heading_error):
+    # a car ahead of Boss on a circular road of radius R (counter-clockwise): the gap is
+    # the arc between Boss's front bumper and the car's rear, R (phi_car - phi_front) - L/2;
+    # a straight-line measure along Boss's heading loses the car once the road bends
+    from boss_tutorial.world.tracks import Lane
+
+    phi = np.linspace(0.0, 2.0, 4001)
+    lane = Lane(np.column_stack([R * np.cos(phi), R * np.sin(phi)]), lane_id="arc")
+    car = SimpleNamespace(track_id=5, length=4.8, path=lambda net: lane)
+    phi_b = 0.1
+    gap_rad = (4.1 + 4.8 / 2) / R + arc * (1.5 - 0.1 - (4.1 + 4.8 / 2) / R)
+    phi_c = phi_b + gap_rad
+    ego = (R * math.cos(phi_b), R * math.sin(phi_b), phi_b + math.pi / 2 + heading_error, 0, 5)
+    truth = SimpleNamespace(id=5, length=4.8,
+                            pose=(R * math.cos(phi_c), R * math.sin(phi_c), phi_c + math.pi / 2))
+    run = SimpleNamespace(scenario=SimpleNamespace(lane_width_m=4.0, network=None,
+                                                   lane_cars=[car]),
+                          log=[SimpleNamespace(ego=ego, true_tracks=[truth])])
+    th = ego[2]
+    fx, fy = ego[0] + 4.1 * math.cos(th), ego[1] + 4.1 * math.sin(th)
+    phi_f = math.atan2(fy, fx)
+    if abs(math.hypot(fx, fy) - R) >= 2.0:
+        return                                   # the bumper is off the road: not ahead
+    expected = R * (phi_c - phi_f) - 4.8 / 2
+    assert lead_gaps(run)[0] == pytest.approx(expected, abs=0.02)

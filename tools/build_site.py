@@ -58,7 +58,8 @@ def index_page(src: Path) -> str:
              "An open course on the planners of Boss, the car that won the 2007 DARPA Urban",
              "Challenge: A\\*, ARA\\*, D\\* Lite, Anytime D\\*, trajectory generation, velocity",
              "profiles, the world model, mission planning, the behavioral executive, on-road",
-             "and lattice planning, and the whole stack together. These pages are the",
+             "and lattice planning, and the whole stack together, driving a mission on the",
+             "road network of the 2007 Final Event. These pages are the",
              "notebooks as they were last run: the animations play here; the widgets show",
              "the figure of their default settings (run the notebook to move them).", "",
              "## The notebooks", "", "| notebook | what it teaches |", "|---|---|"]

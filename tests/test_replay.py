@@ -20,8 +20,6 @@ from boss_tutorial.viz.replay import (  # noqa: E402
     TRACK_SECONDS_PER_EVENT,
     Minute,
     animate_minute,
-    checkpoint_table,
-    checkpoint_times,
     draw_mission_map,
     draw_replay_frame,
     draw_state_timeline,
@@ -146,21 +144,18 @@ def run():
     return run_stack(blocked_road_scenario(), t_max=8.0)
 
 
-def test_checkpoint_times_follow_the_log(run):
-    rows = checkpoint_times(run)
-    logged = [t for t, e in run.events if e.startswith("checkpoint 1 reached")]
-    assert [(r.order, r.checkpoint) for r in rows] == [(1, 1), (2, 2), (3, 3)]
-    assert rows[0].time == logged[0] == 6.0 and rows[1].time is None
-    table = checkpoint_table(run).splitlines()
-    assert len(table) == 4 and "6.0 s" in table[1] and table[2].rstrip().endswith("-")
-
-
-def test_a_log_that_skips_a_checkpoint_is_an_error(run):
-    fake = SimpleNamespace(scenario=run.scenario,
-                           events=[(3.0, "checkpoint 2 reached (2.1.3): value function ...")])
-    with pytest.raises(ValueError, match="checkpoint 1 of the mission is 1, but the log "
-                                         "reached 2"):
-        checkpoint_times(fake)
+def test_the_map_and_the_timeline_number_checkpoints_from_the_runs_record(run):
+    # checkpoint 1 reached at 6.0 s (the run's record): gold on the map, a line on the timeline
+    assert [t for _, _, t in run.checkpoint_times()] == [6.0, None, None]
+    ax = draw_mission_map(run, legend=False)
+    stars = [c for c in ax.collections if c.get_paths() and len(c.get_offsets()) == 1
+             and tuple(c.get_offsets()[0]) in {tuple(run.scenario.network.graph.nodes[wp]["xy"])
+                                               for _, wp, _ in run.checkpoint_times()}]
+    colours = [tuple(c.get_facecolor()[0]) for c in stars]
+    assert len(stars) == 3 and colours.count(matplotlib.colors.to_rgba("white")) == 2
+    ax = draw_state_timeline(run)
+    assert [line.get_xdata()[0] for line in ax.lines] == [6.0]
+    plt.close("all")
 
 
 def test_events_table_and_blockages_read_the_log(run):

@@ -1,8 +1,6 @@
 """Replaying a whole mission of the stack (:mod:`boss_tutorial.sim.stack`): it reads the
 log of a :class:`~boss_tutorial.sim.record.StackRun`, it never plans.
 
-* :func:`checkpoint_times` / :func:`checkpoint_table` - when each checkpoint of the
-  mission was reached, in mission order;
 * :func:`key_events` / :func:`events_table` - the run's events that tell the story
   (checkpoints, blockages, U-turns, stops, lane changes, recovery, collisions);
 * :func:`lead_gaps` - the true bumper-to-bumper gap to the car ahead, per cycle;
@@ -13,15 +11,15 @@ log of a :class:`~boss_tutorial.sim.record.StackRun`, it never plans.
   :func:`animate_minute` - that window as an animation (:func:`draw_replay_frame` per frame).
 
 Drawing one cycle is :func:`boss_tutorial.viz.stack.draw_cycle`'s job; this module adds what
-a whole mission needs around it.
+a whole mission needs around it. When each checkpoint was reached is the run's own record:
+``StackRun.checkpoint_times()`` and ``StackRun.checkpoint_table()``.
 
 Examples
 --------
 >>> import matplotlib; matplotlib.use("Agg")
 >>> from boss_tutorial.sim.stack import blocked_road_scenario, run_stack
 >>> run = run_stack(blocked_road_scenario(), t_max=2.0)
->>> [row.order for row in checkpoint_times(run)], checkpoint_times(run)[0].time is None
-([1, 2, 3], True)
+>>> ax = draw_state_timeline(run)
 >>> print(events_table(run))
    0.0 s  start on lane 1.1, route through 3 checkpoint(s)
    1.0 s  world model: an obstacle seen for 1 s blocks lane 1.1 (free 0.9 m < 2.5 m); blockage...
@@ -58,104 +56,11 @@ KEY_EVENTS = ("start on lane", "checkpoint", "mission complete", "world model", 
               "COLLISION", "stopped:")
 
 _TRANSITION = re.compile(r"behavior: \S+ -> \S+ \(")
-_CHECKPOINT = re.compile(r"checkpoint (\d+) reached \(([^)]+)\)")
 _REPORTED = re.compile(r"blockage reported on (.+)$")
 _RECOVERY_REPORT = re.compile(r"error recovery reported a blockage on (\S+)->(\S+)$")
 
 
 # --------------------------------------------------------------------------- tables
-@dataclass(frozen=True)
-class CheckpointTime:
-    """One checkpoint of the mission, in mission order.
-
-    Attributes
-    ----------
-    order : int
-        Its place in the MDF's list, from 1.
-    checkpoint : int
-        The RNDF checkpoint id (a mission may list one id more than once).
-    waypoint : str
-        The RNDF waypoint it marks.
-    time : float or None
-        When Boss reached it (s); None if it did not.
-    """
-
-    order: int
-    checkpoint: int
-    waypoint: str
-    time: float | None
-
-
-def checkpoint_times(run) -> list:
-    """When each checkpoint of ``run``'s mission was reached, in mission order.
-
-    Read from the log's ``"checkpoint N reached (waypoint)"`` events, matched to the MDF's
-    list in order (the mission planner visits it in order, so the k-th such event is the
-    k-th checkpoint).
-
-    Parameters
-    ----------
-    run : StackRun
-
-    Returns
-    -------
-    list of CheckpointTime
-
-    Raises
-    ------
-    ValueError
-        If the log reaches checkpoints out of the mission's order (a defect of the run).
-
-    Examples
-    --------
-    >>> from boss_tutorial.sim.stack import blocked_road_scenario, run_stack
-    >>> run = run_stack(blocked_road_scenario(), t_max=1.0)
-    >>> checkpoint_times(run)[0]
-    CheckpointTime(order=1, checkpoint=1, waypoint='1.1.4', time=None)
-    """
-    sc = run.scenario
-    ids = list(sc.mission.checkpoints)
-    reached = [(t, int(m.group(1)), m.group(2)) for t, e in run.events
-               for m in [_CHECKPOINT.match(e)] if m]
-    if len(reached) > len(ids):
-        raise ValueError(f"the log reaches {len(reached)} checkpoints, the mission has "
-                         f"{len(ids)}")
-    rows = []
-    for i, cid in enumerate(ids):
-        t = None
-        if i < len(reached):
-            t, got, _ = reached[i]
-            if got != cid:
-                raise ValueError(f"checkpoint {i + 1} of the mission is {cid}, but the log "
-                                 f"reached {got} at {t:.1f} s")
-        rows.append(CheckpointTime(i + 1, cid, sc.network.checkpoints[cid], t))
-    return rows
-
-
-def checkpoint_table(run) -> str:
-    """:func:`checkpoint_times` as a fixed-width table, with the time since the last one.
-
-    Examples
-    --------
-    >>> from boss_tutorial.sim.stack import blocked_road_scenario, run_stack
-    >>> print(checkpoint_table(run_stack(blocked_road_scenario(), t_max=1.0)))
-      #  checkpoint  waypoint    reached      leg
-      1           1  1.1.4             -        -
-      2           2  2.1.3             -        -
-      3           3  2.1.6             -        -
-    """
-    lines = [f"{'#':>3s}  {'checkpoint':>10s}  {'waypoint':<10s}{'reached':>9s}  {'leg':>7s}"]
-    last = 0.0
-    for row in checkpoint_times(run):
-        if row.time is None:
-            when, leg = "-", "-"
-        else:
-            when, leg, last = f"{row.time:.1f} s", f"{row.time - last:.1f} s", row.time
-        lines.append(f"{row.order:3d}  {row.checkpoint:10d}  {row.waypoint:<10s}"
-                     f"{when:>9s}  {leg:>7s}")
-    return "\n".join(lines)
-
-
 def key_events(run, keep=KEY_EVENTS) -> list:
     """The ``(time, event)`` pairs of the run whose text contains one of ``keep``.
 
@@ -323,9 +228,9 @@ def draw_mission_map(run, ax=None, *, color_by: str = "state", title: str | None
     G = net.graph
     labels: dict = {}
     reached = {}
-    for row in checkpoint_times(run):
-        labels.setdefault(row.waypoint, []).append(str(row.order))
-        reached[row.waypoint] = reached.get(row.waypoint, True) and row.time is not None
+    for order, (_, wp, t) in enumerate(run.checkpoint_times(), start=1):
+        labels.setdefault(wp, []).append(str(order))
+        reached[wp] = reached.get(wp, True) and t is not None
     for wp, orders in labels.items():
         x, y = G.nodes[wp]["xy"]
         ax.scatter([x], [y], marker="*", s=150, zorder=10, edgecolors="k", linewidths=0.6,
@@ -410,10 +315,10 @@ def draw_state_timeline(run, ax=None, *, highlight=None):
     if highlight is not None:
         t0, t1 = (highlight.t0, highlight.t1) if isinstance(highlight, Minute) else highlight
         ax.axvspan(t0, t1, color="#fdd0a2", alpha=0.5, zorder=0, label="hardest minute")
-    for row in checkpoint_times(run):
-        if row.time is not None:
-            ax.axvline(row.time, color="#8c564b", lw=0.9, ls=":")
-            ax.text(row.time, -0.7, str(row.order), ha="center", va="bottom", fontsize=7,
+    for order, (_, _, t) in enumerate(run.checkpoint_times(), start=1):
+        if t is not None:
+            ax.axvline(t, color="#8c564b", lw=0.9, ls=":")
+            ax.text(t, -0.7, str(order), ha="center", va="bottom", fontsize=7,
                     color="#8c564b", clip_on=False)
     ax.set_title("the executive's state over the mission (numbers: checkpoints reached)",
                  fontsize=10, pad=14)
@@ -628,7 +533,6 @@ def animate_minute(run, minute: Minute | None = None, *, max_frames: int = 60,
 
 
 __all__ = [
-    "KEY_EVENTS", "CheckpointTime", "Minute", "animate_minute", "checkpoint_table",
-    "checkpoint_times", "costmap_window", "draw_mission_map", "draw_replay_frame",
-    "draw_state_timeline", "events_table", "hardest_minute", "key_events", "lead_gaps",
-    "minute_frames", "reported_blockages", "uturn_starts"]
+    "KEY_EVENTS", "Minute", "animate_minute", "costmap_window", "draw_mission_map",
+    "draw_replay_frame", "draw_state_timeline", "events_table", "hardest_minute", "key_events",
+    "lead_gaps", "minute_frames", "reported_blockages", "uturn_starts"]

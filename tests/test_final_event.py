@@ -415,3 +415,20 @@ def test_a_car_with_a_stop_drives_stops_waits_and_drives_on(s0, stop, wait, v):
         assert all(car.station(t)[1] == 0.0 for t in ts[held])
         late = ts > t_a + wait + 1e-6
         assert np.allclose(s[late], stop + v * (ts[late] - t_a - wait))
+
+
+def test_a_lane_car_leaves_the_course_at_the_end_of_its_lanes():
+    # past the end of its chain a scripted car used to drive on along the last segment's
+    # direction, off the network (on the Final Event the slower car crossed Boss's turn)
+    from boss_tutorial.sim.scenario import lead_car_scenario
+
+    stack = Stack(lead_car_scenario(speed=5.0))
+    car = stack.sc.lane_cars[0]
+    length = car.path(stack.net).length
+    t_end = (length - car.s0) / car.speed
+    for t in np.linspace(0.0, t_end - 1e-6, 7):
+        (tr,) = [tr for tr in stack._cars(float(t)) if tr.id == car.track_id]
+        s, d = tr.lane.project(tr.pose[0], tr.pose[1])
+        assert abs(d) < 1e-6 and s <= length + 1e-9
+    for t in (t_end + 0.1, t_end + 10.0, t_end + 1000.0):
+        assert all(tr.id != car.track_id for tr in stack._cars(t))

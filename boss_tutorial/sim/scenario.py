@@ -33,7 +33,9 @@ class LaneCar:
     there (its footprint centre at that station) and waits ``wait`` seconds before driving
     on: a car with precedence at a stop line, when it gets there before Boss. With
     ``trigger = (x, y, r)`` its clock starts only once Boss's front is within ``r`` metres
-    of ``(x, y)`` (the stack logs when); before that the car is not on the course.
+    of ``(x, y)`` (the stack logs when); before that the car is not on the course. Once
+    its centre passes the end of its chain of lanes it has left the course too (it would
+    otherwise drive on along the last segment's direction, off the road network).
 
     Attributes
     ----------

@@ -43,12 +43,13 @@ class WorldGlue:
             t0 = self.car_clock.get(car.track_id, 0.0 if car.trigger is None else None)
             if t0 is None:
                 continue                      # its script has not started
+            path = self._lane_car_paths.setdefault(car.track_id, car.path(self.net))
+            s, v = car.station(t - t0)
+            if s > path.length:
+                continue                      # past the end of its lanes: it has left
             x, y, th = car.pose(self.net, t, t0)
-            v = car.station(t - t0)[1]
             tracks.append(Track(car.track_id, (x, y, th), speed=v, length=car.length,
-                                width=car.width, is_moving=v > 0,
-                                lane=self._lane_car_paths.setdefault(
-                                    car.track_id, car.path(self.net)),
+                                width=car.width, is_moving=v > 0, lane=path,
                                 observed_moving=True))
         return tracks
 

@@ -149,6 +149,26 @@ def test_random_changes_and_moves_match_dijkstra(seed):
     run_random_grid_episode(seed)
 
 
+@settings(max_examples=40, deadline=None, derandomize=True)
+@given(seed=st.integers(0, 10**9))
+def test_moves_without_edge_changes_keep_the_keys_heuristic_from_the_new_start(seed):
+    # the keys read h(s_start, s) through a function kept per start (h_start): a move with
+    # no edge change in between must make it again
+    rng = random.Random(seed)
+    w, h = rng.randint(3, 9), rng.randint(3, 9)
+    cost = random_grid(rng, w, h, 0.2)
+    cost[0, 0] = cost[h - 1, w - 1] = 1.0
+    grid = GridGraph(cost)
+    planner = DStarLite(grid, 0, grid.num_states - 1)
+    free = [s for s in range(grid.num_states) if not grid.is_lethal(s)]
+    for step in range(5):
+        r = planner.plan()
+        check_result(planner, r, oracle_cost(grid.costmap.cost, planner.start, planner.goal),
+                     f"seed {seed} move {step}")
+        planner.move_start(rng.choice(free))
+        assert all(planner.h_start(s) == grid.heuristic(planner.start, s) for s in free)
+
+
 def test_many_fixed_seeds_match_dijkstra():
     for seed in range(40):
         run_random_grid_episode(seed, rounds=5)

@@ -235,3 +235,20 @@ def test_random_edits_match_a_networkx_graph_rebuilt_from_scratch(seed, h, w, op
             assert sorted(grid.predecessors(s)) == sorted(
                 (u, d["weight"]) for u, d in G_new.pred[s].items())
         G = G_new
+
+
+def test_a_subclass_with_its_own_heuristic_gets_it_from_heuristic_to_and_heuristic_from():
+    # the one-argument versions read the grid's octile tables only for the octile heuristic
+    class Chebyshev(GridGraph):
+        def heuristic(self, a, b):
+            (ax, ay), (bx, by) = self.xy(a), self.xy(b)
+            return 7 * max(abs(ax - bx), abs(ay - by)) + (1 if a < b else 0)  # asymmetric
+
+    grid = Chebyshev.from_strings(["....", "....", "...."])
+    plain = GridGraph.from_strings(["....", "....", "...."])
+    for fixed in range(grid.num_states):
+        to, frm = grid.heuristic_to(fixed), grid.heuristic_from(fixed)
+        to_plain, frm_plain = plain.heuristic_to(fixed), plain.heuristic_from(fixed)
+        for s in range(grid.num_states):
+            assert to(s) == grid.heuristic(s, fixed) and frm(s) == grid.heuristic(fixed, s)
+            assert to_plain(s) == frm_plain(s) == plain.heuristic(fixed, s)

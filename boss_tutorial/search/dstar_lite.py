@@ -140,6 +140,7 @@ class DStarLite:
         """Initialize(): U empty, k_m = 0, g = rhs = inf, rhs(s_goal) = 0, goal in U."""
         self.s_last = self.start
         self.k_m = 0
+        self.h_start = self.heuristic_from_start()
         self.g: dict = {}
         self.rhs: dict = {self.goal: 0}
         self.OPEN = PriorityQueue()
@@ -161,7 +162,17 @@ class DStarLite:
         """
         g, rhs = self.g.get(s, INF), self.rhs.get(s, INF)
         m = g if g < rhs else rhs
-        return (m + self.graph.heuristic(self.start, s) + self.k_m, m)
+        return (m + self.h_start(s) + self.k_m, m)
+
+    def heuristic_from_start(self):
+        """``h(s_start, s)`` as a function of ``s`` (kept as ``self.h_start``, made again
+        when the start moves or edges change): the graph's ``heuristic_from(s_start)``
+        where it has one (the grid's looks its tables up once: a fifth of the search's
+        time went into the two-argument heuristic), else ``heuristic(s_start, s)``."""
+        heuristic_from = getattr(self.graph, "heuristic_from", None)
+        if heuristic_from is not None:
+            return heuristic_from(self.start)
+        return partial(self.graph.heuristic, self.start)
 
     def key(self, s) -> tuple:
         """The key of ``s`` (the name the slides use); see :meth:`calculate_key`."""
@@ -305,6 +316,7 @@ class DStarLite:
         if validate is not None:
             validate(s, "start")
         self.start = s
+        self.h_start = self.heuristic_from_start()
         if self.trace is not None:
             self.trace.record("start_moved", s)
 
@@ -339,6 +351,7 @@ class DStarLite:
         h = self.graph.heuristic  # the paper's two lines (as in catch_up_start)
         self.k_m += h(self.s_last, self.start)
         self.s_last = self.start
+        self.h_start = self.heuristic_from_start()  # (a lattice's h reads the map)
         g, rhs, goal, recording = self.g, self.rhs, self.goal, self.trace is not None
         for u, v, c_old, c_new in changed:
             if recording:

@@ -263,6 +263,9 @@ class GridGraph:
         >>> h(grid.state(0, 0)) == grid.heuristic(grid.state(0, 0), grid.state(3, 1))
         True
         """
+        if type(self).heuristic is not GridGraph.heuristic:
+            # a subclass with a heuristic of its own (and no heuristic_to): use that one
+            return lambda s: self.heuristic(s, goal)
         gy, gx = divmod(goal, self.width)
         width, straight, extra = self.width, STRAIGHT_COST, DIAGONAL_COST - STRAIGHT_COST
         # |x - gx| of every column and |y - gy| of every row, looked up instead of computed
@@ -275,6 +278,24 @@ class GridGraph:
             # straight * max + (diagonal - straight) * min, the octile distance
             return straight * dx + extra * dy if dx > dy else straight * dy + extra * dx
         return h
+
+    def heuristic_from(self, start: int):
+        """The heuristic from ``start`` as a one-argument function: ``h(s) = heuristic(start,
+        s)``. D* Lite's keys read h(s_start, s) for every state they put into U.
+
+        The octile distance is symmetric, so this is :meth:`heuristic_to` of ``start``
+        (and for a subclass with a heuristic of its own, that heuristic).
+
+        Examples
+        --------
+        >>> grid = GridGraph.from_strings(["....", "...."])
+        >>> h = grid.heuristic_from(grid.state(3, 1))
+        >>> h(grid.state(0, 0)) == grid.heuristic(grid.state(3, 1), grid.state(0, 0))
+        True
+        """
+        if type(self).heuristic is not GridGraph.heuristic:
+            return lambda s: self.heuristic(start, s)
+        return self.heuristic_to(start)
 
     def cost(self, u: int, v: int) -> float:
         """Cost of edge (u, v); ``inf`` if it does not exist."""

@@ -4,8 +4,8 @@
     both planners make the first plan; then the robot drives a quarter of the way and a
     wall of cells appears across its path a few cells ahead. D* Lite repairs its search;
     A* plans again from scratch from the robot's cell. One table: problem, phase, planner,
-    expansions, wall time, and the ratios to A* from scratch in the same run (time and
-    expansions), initial plan and repair. Targets: the replan expands >= 5x fewer states;
+    expansions, wall time (the best of 3 fresh runs), and the ratios to A* from scratch in
+    the same run (time and expansions), initial plan and repair. Targets: the replan expands >= 5x fewer states;
     the initial plan within 2x of A*'s time; a repair with >= 3x fewer expansions faster.
 (b) The experiment of Koenig & Likhachev's D* Lite paper (AAAI 2002): random grids of
     several sizes and obstacle densities, a robot that senses its eight neighbours, unit
@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import argparse
 import time
+from functools import partial
 from pathlib import Path
 
 import numpy as np
@@ -56,30 +57,44 @@ def timed(fn):
     return out, (time.perf_counter() - t0, time.process_time() - c0)
 
 
+def repair(planner, robot, changes):
+    """D* Lite's side of a replan: the robot moved, the wall appeared, plan again."""
+    planner.move_start(robot)
+    planner.update_edges(changes)
+    return planner.plan()
+
+
 def replan_case(name: str, cost: np.ndarray, start: int, goal: int, half_width: int,
-                rows: list) -> bool:
-    """One problem of (a): rows for the initial plan and the repair; whether the repair
-    met the 5x expansions target."""
-    grid = GridGraph(cost.copy())
-    first_a, t_a1 = timed(lambda: astar(grid, start, goal))
-    planner = DStarLite(grid, start, goal)
-    first_d, t_d1 = timed(planner.plan)
-    path = first_d.path
-    robot = path[len(path) // 4]
-    ahead = min(len(path) - 2, len(path) // 4 + 6)
-    cells = [c for c in wall_across(grid, path, ahead, half_width)
-             if grid.state(*c) not in (robot, goal)]
+                rows: list, rounds: int = 3) -> bool:
+    """One problem of (a): rows for the initial plan and the repair, each planner's time
+    the best of ``rounds`` fresh runs (small problems take milliseconds, where one run is
+    mostly noise on a shared machine); whether the repair met the 5x expansions target."""
+    best = {}
 
-    changes = grid.block(cells)  # the world changes (not timed: A* sees the same map)
+    def keep(what, t):
+        old = best.get(what, (float("inf"), float("inf")))
+        best[what] = (min(old[0], t[0]), min(old[1], t[1]))
 
-    def repair():
-        planner.move_start(robot)
-        planner.update_edges(changes)
-        return planner.plan()
+    for _ in range(rounds):
+        grid = GridGraph(cost.copy())
+        first_a, t = timed(partial(astar, grid, start, goal))
+        keep("a1", t)
+        planner = DStarLite(grid, start, goal)
+        first_d, t = timed(planner.plan)
+        keep("d1", t)
+        path = first_d.path
+        robot = path[len(path) // 4]
+        ahead = min(len(path) - 2, len(path) // 4 + 6)
+        cells = [c for c in wall_across(grid, path, ahead, half_width)
+                 if grid.state(*c) not in (robot, goal)]
 
-    second_d, t_d2 = timed(repair)
-    second_a, t_a2 = timed(lambda: astar(grid, robot, goal))
-    assert first_a.cost == first_d.cost and second_a.cost == second_d.cost, name
+        changes = grid.block(cells)  # the world changes (not timed: A* sees the same map)
+        second_d, t = timed(partial(repair, planner, robot, changes))
+        keep("d2", t)
+        second_a, t = timed(partial(astar, grid, robot, goal))
+        keep("a2", t)
+        assert first_a.cost == first_d.cost and second_a.cost == second_d.cost, name
+    t_a1, t_d1, t_a2, t_d2 = best["a1"], best["d1"], best["a2"], best["d2"]
     rows.append((name, "initial", "A* from scratch", first_a.expansions, t_a1, first_a, t_a1))
     rows.append((name, "initial", "D* Lite", first_d.expansions, t_d1, first_a, t_a1))
     rows.append((name, "repair", "A* from scratch", second_a.expansions, t_a2, second_a, t_a2))

@@ -5,8 +5,9 @@
     wall of cells appears across its path a few cells ahead. D* Lite repairs its search;
     A* plans again from scratch from the robot's cell. One table: problem, phase, planner,
     expansions, wall time (the best of 3 fresh runs), and the ratios to A* from scratch in
-    the same run (time and expansions), initial plan and repair. Targets: the replan expands >= 5x fewer states;
-    the initial plan within 2x of A*'s time; a repair with >= 3x fewer expansions faster.
+    the same run (time and expansions), initial plan and repair. Targets: the replan
+    expands >= 5x fewer states; the initial plan within 2x of A*'s time; a repair with
+    >= 3x fewer expansions faster.
 (b) The experiment of Koenig & Likhachev's D* Lite paper (AAAI 2002): random grids of
     several sizes and obstacle densities, a robot that senses its eight neighbours, unit
     (free) costs, the freespace assumption; the total expansions of D* Lite and of A*

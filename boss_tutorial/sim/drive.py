@@ -21,6 +21,48 @@ from ..motion.velocity import SpeedLimits
 from .localise import _wrap
 
 
+def corner_speed(lane, s_from: float, limits: SpeedLimits | None = None,
+                 reach_m: float = 60.0) -> float:
+    """The fastest speed at station ``s_from`` of ``lane`` from which Boss can slow, at
+    the comfortable braking rate, to the curve speed of every corner of the polyline
+    within ``reach_m`` ahead [edu].
+
+    An RNDF lane is a polyline: its corners are the road's curves, seen only as a turn
+    of its heading between sparse waypoints. A corner that turns by ``theta`` between
+    segments ``l1`` and ``l2`` long is driven as an arc tangent to both at half the
+    shorter one from the corner, of radius ``R = min(l1, l2) / 2 / tan(theta / 2)``, at
+    ``sqrt(a_lat R)``. The on-road planner's velocity profile covers only its look-ahead
+    (some 20 m); without this cap Boss reaches a sharp turn too fast to brake along its
+    trajectories and finds none feasible.
+
+    Examples
+    --------
+    >>> from boss_tutorial.world.tracks import Lane
+    >>> lane = Lane([(0.0, 0.0), (40.0, 0.0), (40.0, 40.0)])   # a right angle at 40 m
+    >>> round(corner_speed(lane, 40.0 - 20.0 / math.tan(math.pi / 4)), 2)   # at the arc
+    6.32
+    >>> corner_speed(Lane([(0.0, 0.0), (100.0, 0.0)]), 0.0)
+    inf
+    """
+    limits = SpeedLimits() if limits is None else limits
+    pts, st = lane.points, lane.s
+    v = math.inf
+    for i in range(1, len(pts) - 1):
+        d = st[i] - s_from
+        if d > reach_m:
+            break
+        u, w = pts[i] - pts[i - 1], pts[i + 1] - pts[i]
+        lu, lw = st[i] - st[i - 1], st[i + 1] - st[i]
+        turn = abs(math.atan2(u[0] * w[1] - u[1] * w[0], float(u @ w)))
+        a = min(lu, lw) / 2                     # tangent length of the arc
+        if turn < 1e-3 or d + a < 0:
+            continue                            # straight on, or behind Boss
+        R = a / math.tan(turn / 2)
+        v_arc = math.sqrt(limits.a_lat_max_mps2 * R)
+        v = min(v, math.sqrt(v_arc ** 2 + 2 * limits.a_brake_mps2 * max(d - a, 0.0)))
+    return v
+
+
 class MotionGlue:
     """Motion and vehicle (a part of the stack; see the module)."""
 
@@ -74,9 +116,11 @@ class MotionGlue:
         if lane_id != self.lane_id:
             adjacent = (self._chain(self.lane_id)[0],)
         prev = self.prev_offset if self.prev_lane_goal == lane_id else None
+        # the speed into the corners ahead (the turn of an exit, a polyline corner)
+        cap = min(action.speed_cap, max(corner_speed(lane, s_on), 1.0))
         try:
             res = onroad.plan(ego, lane, costmap, tracks, adjacent=adjacent,
-                              limits=self._limits(action.speed_cap), params=params,
+                              limits=self._limits(cap), params=params,
                               weights=self.p.weights,
                               previous_offset_m=prev, vehicle=self.vehicle,
                               stop_station_m=stop_at)  # every profile stops there
@@ -96,7 +140,10 @@ class MotionGlue:
         except Exception as err:
             failures.append(("motion", f"on-road planner: {type(err).__name__}: {err}"))
             return "on_road", "BLOCKED", f"on-road planner failed: {err}", None, None
-        return "on_road", res.status, "braking before the K-turn: " + res.reason, None, res
+        # BLOCKED here means the lane ahead is closed (the barrier that asks for the
+        # U-turn): its result stops before the conflict, which is what braking is for
+        status = "SLOW" if res.status == "BLOCKED" else res.status
+        return "on_road", status, "braking before the K-turn: " + res.reason, None, res
 
     def _lattice_goal(self, action: Action, s: float):
         """A goal for a lattice action (a pose, a list of poses or ``("uturn", lane)``), and

@@ -55,6 +55,9 @@ class CycleRecord:
     true_tracks : list of Track
         The scripted cars' true poses this cycle (for evaluation and the collision check;
         no layer reads them with the tracker).
+    costmap_origin, costmap_shape, costmap_resolution : tuple, tuple, float
+        The local cost-map window the planners got: the world position of its corner
+        (m), its ``(rows, columns)`` and its cell size (m).
     """
 
     k: int
@@ -79,6 +82,9 @@ class CycleRecord:
     events: list = field(default_factory=list)
     failures: list = field(default_factory=list)
     true_tracks: list = field(default_factory=list)
+    costmap_origin: tuple | None = None
+    costmap_shape: tuple | None = None
+    costmap_resolution: float | None = None
 
     def summary(self) -> tuple:
         """A hashable digest for comparing runs (rounded to micrometres)."""

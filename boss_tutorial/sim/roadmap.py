@@ -200,4 +200,39 @@ def road_map(net, lane_width_m: float, shoulder_m: float = 1.0,
         u, w = quad[1] - quad[0], quad[3] - quad[0]
         if abs(u[0] * w[1] - u[1] * w[0]) > 1.0:        # not a straight line
             areas.append(quad)
+    for ln in by_id.values():
+        areas += polyline_corners(ln.points, corner_m)
     return RoadMap(lanes, half, areas, resolution=resolution_m)
+
+
+def polyline_corners(points, corner_m: float = 12.0, min_turn_rad: float = 0.05) -> list:
+    """The paved inside of every corner of a lane's polyline [edu]: the triangle of the
+    corner waypoint and the points ``corner_m`` back and ahead along its two segments (at
+    most half of each, so that neighbouring corners do not overlap).
+
+    An RNDF lane is a polyline of sparse waypoints; the road between them is a curve, and
+    a car that follows it cuts each corner of the polyline on its inside. Only the band
+    of half a lane width (plus the shoulder) about the polyline would leave a car no room
+    to turn there (the inside of a corner is a sharp notch), so the triangle that a curve
+    tangent to both segments sweeps through is road too. Corners that turn less than
+    ``min_turn_rad`` add nothing.
+
+    Examples
+    --------
+    >>> [t.round(1).tolist() for t in polyline_corners([(0, 0), (20, 0), (20, 20)])]
+    [[[10.0, 0.0], [20.0, 0.0], [20.0, 10.0]]]
+    """
+    pts = np.asarray(points, dtype=float)
+    out = []
+    for i in range(1, len(pts) - 1):
+        u, w = pts[i] - pts[i - 1], pts[i + 1] - pts[i]
+        lu, lw = float(np.hypot(*u)), float(np.hypot(*w))
+        if lu < 1e-9 or lw < 1e-9:
+            continue
+        turn = abs(math.atan2(u[0] * w[1] - u[1] * w[0], float(u @ w)))
+        if turn < min_turn_rad:
+            continue
+        back = pts[i] - u / lu * min(corner_m, lu / 2)
+        ahead = pts[i] + w / lw * min(corner_m, lw / 2)
+        out.append(np.array([back, pts[i], ahead]))
+    return out

@@ -534,7 +534,8 @@ class Stack(RoadLocalisation, WorldGlue, ZoneGlue, MotionGlue):
         rec = CycleRecord(self.k, t, ego0, self.lane_id, s, obs.route_s, node,
                           list(self.route), obs, action, str(action.state.value), kind,
                           status, why, path, result, tracks, predictions, visible, events,
-                          failures, truth)
+                          failures, truth, tuple(map(float, costmap.origin)),
+                          tuple(costmap.cost.shape), float(costmap.resolution))
         self.log.append(rec)
         self.k += 1
         self.time = round((self.k) * self.p.dt, 9)

@@ -205,15 +205,48 @@ class WorldGlue:
                           f" m < {need:.1f} m); blockage reported on "
                           f"{', '.join(f'{u}->{v}' for u, v in new)}")
 
+    #: How far from Boss's front an obstacle may be and still back error recovery's
+    #: blockage report (m) [edu].
+    EVIDENCE_RANGE_M = 30.0
+
+    def _obstacle_evidence(self) -> str | None:
+        """What the world model holds that could block the road near Boss: a static
+        obstacle (seen with perfect perception; confirmed cells of the evidence grid with
+        the tracker) or a stopped car within :attr:`EVIDENCE_RANGE_M` of its front, or
+        None."""
+        f, r = self._front(), self.EVIDENCE_RANGE_M
+        if self.p.perception == "perfect":
+            near = [i for i, poly in enumerate(self.obstacle_polys)
+                    if np.min(np.hypot(*(poly - f).T)) <= r]
+            if near:
+                return f"obstacle {near[0]} within {r:g} m"
+        elif self.evidence.confirmed_cells:
+            pts = self.evidence.confirmed_points()
+            if np.min(np.hypot(*(pts - f).T)) <= r:
+                return f"obstacle cells seen within {r:g} m"
+        for tr in self.log[-1].tracks if self.log else ():
+            if not tr.is_moving and math.dist(tr.pose[:2], f) <= r:
+                return f"stopped car {tr.id} within {r:g} m"
+        return None
+
     def _executive_blockage(self, edge, time) -> None:
-        """Error recovery's report (design choices §7.6) -> the mission planner."""
+        """Error recovery's report (design choices §7.6) -> the mission planner, when the
+        world model holds evidence of an obstacle near Boss: a plan that failed with
+        nothing in the way (a turn the planner could not find a trajectory through) is
+        not a blocked road, and reporting it would send Boss on a detour it does not
+        need."""
         if edge is None or not self.planner.graph.has_edge(*edge):
             self.pending_events.append(f"behavior: blockage report without a road edge "
                                        f"({edge!r}) ignored")
             return
+        why = self._obstacle_evidence()
+        if why is None:
+            self.pending_events.append(f"behavior: blockage report on {edge[0]}->{edge[1]} "
+                                       f"ignored: no obstacle near Boss in the world model")
+            return
         self.planner.report_blockage(edge[0], edge[1], time)
         self.reported.add(tuple(edge))
         self.pending_events.append(f"behavior: error recovery reported a blockage on "
-                                   f"{edge[0]}->{edge[1]}")
+                                   f"{edge[0]}->{edge[1]} ({why})")
 
     # ------------------------------------------------------------------ mission

@@ -57,7 +57,8 @@ KEY_EVENTS = ("start on lane", "checkpoint", "mission complete", "world model", 
 
 _TRANSITION = re.compile(r"behavior: \S+ -> \S+ \(")
 _REPORTED = re.compile(r"blockage reported on (.+)$")
-_RECOVERY_REPORT = re.compile(r"error recovery reported a blockage on (\S+)->(\S+)$")
+_RECOVERY_REPORT = re.compile(r"error recovery reported a blockage on (\S+)->(\S+)"
+                              r"(?: \(.*\))?$")
 
 
 # --------------------------------------------------------------------------- tables
@@ -444,10 +445,16 @@ def minute_frames(minute: Minute, max_frames: int = 60) -> list:
 def costmap_window(record, params: StackParams | None = None) -> tuple:
     """The local cost-map window the planners got in a cycle, as ``(x0, y0, side)``.
 
-    The record keeps no cost map, so this recomputes the square the stack cut out (side
-    ``window_m``, centred ``window_m / 2 - window_behind_m`` ahead of Boss, axis-aligned),
-    before it is clipped to the edge of the road map.
+    The record keeps the window's origin and shape (:attr:`~boss_tutorial.sim.record.
+    CycleRecord.costmap_origin`, ``costmap_shape``); for a record without them this
+    recomputes the square the stack cut out (side ``window_m``, centred
+    ``window_m / 2 - window_behind_m`` ahead of Boss, axis-aligned).
     """
+    origin = getattr(record, "costmap_origin", None)
+    shape = getattr(record, "costmap_shape", None)
+    res = getattr(record, "costmap_resolution", None)
+    if origin is not None and shape is not None and res is not None:
+        return float(origin[0]), float(origin[1]), float(max(shape) * res)
     p = params or StackParams()
     half = p.window_m / 2
     ahead = half - p.window_behind_m

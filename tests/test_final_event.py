@@ -13,7 +13,7 @@ import time
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from boss_tutorial.behavior.distance_keeping import FollowParams
@@ -25,7 +25,7 @@ from boss_tutorial.sim.final_event import SHORT_CHECKPOINTS, final_event_scenari
 from boss_tutorial.sim.intersections import find_intersections
 from boss_tutorial.sim.roadmap import RoadMap
 from boss_tutorial.sim.scenario import LaneCar
-from boss_tutorial.sim.stack import Stack, run_stack
+from boss_tutorial.sim.stack import Stack, StackParams, run_stack
 from boss_tutorial.world.costmap import CostMap
 from boss_tutorial.world.evidence import EvidenceGrid
 from boss_tutorial.world.inflation import Footprint, box_polygon
@@ -415,3 +415,185 @@ def test_a_car_with_a_stop_drives_stops_waits_and_drives_on(s0, stop, wait, v):
         assert all(car.station(t)[1] == 0.0 for t in ts[held])
         late = ts > t_a + wait + 1e-6
         assert np.allclose(s[late], stop + v * (ts[late] - t_a - wait))
+
+
+# --------------------------------------------------------------------------- corners
+def _corner_arc(p0, p1, p2, n=60):
+    """The arc tangent to both segments of the corner p1 at half the shorter one from it
+    (what ``corner_speed`` drives), as (n, 3) poses (x, y, heading)."""
+    p0, p1, p2 = (np.asarray(p, dtype=float) for p in (p0, p1, p2))
+    u, w = p1 - p0, p2 - p1
+    lu, lw = np.hypot(*u), np.hypot(*w)
+    u, w = u / lu, w / lw
+    a = min(lu, lw) / 2
+    turn = math.atan2(u[0] * w[1] - u[1] * w[0], float(u @ w))
+    R = a / math.tan(abs(turn) / 2)
+    side = math.copysign(1.0, turn)                      # +1: a left turn
+    start = p1 - a * u
+    centre = start + side * R * np.array([-u[1], u[0]])
+    th0 = math.atan2(u[1], u[0])
+    th = th0 + np.linspace(0.0, turn, n)
+    pts = centre + side * R * np.column_stack([np.sin(th), -np.cos(th)])
+    return np.column_stack([pts, th])
+
+
+@settings(max_examples=40, deadline=None)
+@given(l1=st.floats(6.0, 80.0), l2=st.floats(6.0, 80.0), turn=st.floats(0.1, 1.9),
+       left=st.booleans())
+def test_a_car_driving_the_arc_of_any_polyline_corner_stays_on_the_road(l1, l2, turn, left):
+    """The class of defect behind Boss stuck at sharp RNDF corners: the road map was the
+    band about the polyline only, whose inside of a corner is a notch no car's footprint
+    gets through. Oracle: the footprint (+ the planner's margin) of a car on the arc
+    tangent to both segments, rasterised cell by cell, touches no lethal cell."""
+    from boss_tutorial.sim.roadmap import polyline_corners
+    assume(min(l1, l2) / 2 / math.tan(turn / 2) >= 1 / 0.19)    # a car can drive it
+    th = turn if left else -turn
+    p0, p1 = np.array([0.0, 0.0]), np.array([l1, 0.0])
+    p2 = p1 + l2 * np.array([math.cos(th), math.sin(th)])
+    W = 3.66
+    u, w = (p1 - p0) / l1, (p2 - p1) / l2
+    lane = Lane([p0 - 10 * u, p0, p1, p2, p2 + 10 * w])   # straight on beyond the corner
+    rm = RoadMap([lane], [W / 2 + 1.0], polyline_corners(lane.points), resolution=0.5)
+    lo = np.floor(lane.points.min(axis=0) / 0.5).astype(int) - 20
+    hi = np.ceil(lane.points.max(axis=0) / 0.5).astype(int) + 20
+    cm = rm.window(int(lo[0]), int(lo[1]), int(hi[0] - lo[0]), int(hi[1] - lo[1]))
+    world = StaticWorld(cm, Footprint(5.1, 2.0, 1.0, "rear_axle"))
+    arc = _corner_arc(p0, p1, p2)
+    assert world.first_collision(arc, 0.25) == -1
+    # and without the paved corners the road is too narrow for it at sharp corners
+    if turn > 1.0 and min(l1, l2) > 30.0:
+        bare = RoadMap([lane], [W / 2 + 1.0], resolution=0.5).window(
+            int(lo[0]), int(lo[1]), int(hi[0] - lo[0]), int(hi[1] - lo[1]))
+        assert StaticWorld(bare, world.footprint).first_collision(arc, 0.25) >= 0
+
+
+def test_a_rounded_reference_line_points_where_it_goes():
+    """On a polyline the heading turns between segment midpoints while the position turns
+    at the waypoint: a goal just before a corner points across the road (the Montana St
+    -> Utah St failure). On the rounded line heading and direction of travel agree."""
+    from boss_tutorial.sim.roadmap import round_corners
+    rng = np.random.default_rng(3)
+    worst_polyline = 0.0
+    for _ in range(20):
+        heading = np.cumsum(rng.uniform(-1.5, 1.5, 5))      # turns of up to 86 degrees
+        steps = rng.uniform(12.0, 40.0, 5)[:, None] * np.column_stack(
+            [np.cos(heading), np.sin(heading)])
+        pts = np.vstack([[0.0, 0.0], np.cumsum(steps, axis=0)])
+        for lane in (Lane(pts), round_corners(Lane(pts))):
+            s = np.linspace(0.5, lane.length - 0.5, 400)
+            x, y = lane.position_at(s)
+            x2, y2 = lane.position_at(s + 0.05)
+            err = np.abs(np.remainder(lane.heading_at(s + 0.025) - np.arctan2(y2 - y, x2 - x)
+                                      + np.pi, 2 * np.pi) - np.pi)
+            if lane.lane_id is None and len(lane.points) == len(pts):
+                worst_polyline = max(worst_polyline, float(err.max()))
+            else:
+                assert err.max() < 0.1, err.max()
+        # and it stays near the polyline (it cuts each corner on its inside)
+        r = round_corners(Lane(pts))
+        assert max(abs(Lane(pts).project(px, py)[1]) for px, py in r.points) < 6.0
+    assert worst_polyline > 0.3            # the polyline itself does not
+
+
+# --------------------------------------------------------------------------- turns
+def _route_exits(stack):
+    """Every exit between lanes the full mission's routes take: the first route, and
+    the re-route once the barrier on Sabre Blvd is reported."""
+    G, nodes = stack.planner.graph, stack.net.graph.nodes
+    first = stack.planner.route("5.1.2", 0.0).path
+    for u, v in (("7.1.2", "7.1.3"), ("7.2.4", "7.2.5")):
+        stack.planner.report_blockage(u, v, 0.0)
+    stack.planner.k = stack.planner.checkpoints.index(20)
+    again = stack.planner.route("7.1.3", 0.0).path
+    out = []
+    for path in (first, again):
+        for a, b in zip(path, path[1:]):
+            if (G.edges[a, b]["kind"] == "exit" and nodes[a]["lane"] in stack.lanes
+                    and nodes[b]["lane"] in stack.lanes and (a, b) not in out):
+                out.append((a, b))
+    return out
+
+
+def _drive_through(stack, src, dst, back_m=40.0, n_max=40):
+    """The motion layer alone (no executive) drives Boss from ``back_m`` before exit
+    ``src -> dst`` (at the speed limit, or what the corners ahead allow; from a stand
+    at a stop line) until 15 m into the lane it enters. Returns the BLOCKED cycles
+    ``(lane, station, rejections)`` and whether it got through."""
+    from boss_tutorial.behavior.executive import Action, Goal, State
+    from boss_tutorial.motion.onroad import EgoState
+    from boss_tutorial.sim.drive import corner_speed
+    from boss_tutorial.sim.roadmap import round_corners
+    net = stack.net
+    la, lb = net.graph.nodes[src]["lane"], net.graph.nodes[dst]["lane"]
+    wa = [w.id for w in net.lanes[la].waypoints]
+    wb = [w.id for w in net.lanes[lb].waypoints]
+    stack.route = wa[:wa.index(src) + 1] + wb[wb.index(dst):]
+    stack._chain_cache, stack._exit_taken = {}, None
+    stack.passed_stop = set(net.lanes[la].stops)
+    stack.lane_id, stack.prev_offset, stack.prev_lane_goal = la, None, None
+    lim = stack.sc.mission.speed_limits.get(net.lanes[la].segment)
+    cap = lim.max_mps if lim else 10.0
+    s_exit = stack._wp_station(src)
+    if src in net.stops:             # from a stand at the stop line
+        s0, v0 = stack._stop_point(la) or s_exit - 4.6, 0.0
+        stack.passed_stop = set(net.lanes[la].stops)
+        s0 = max(s0, 0.5)
+    else:
+        s0 = max(s_exit - back_m, 0.5)
+        v0 = min(cap, corner_speed(stack._chain(la)[0], s0))
+    # on the lane's rounded centre-line (a polyline's heading is off near its corners)
+    ref = round_corners(stack.lanes[la])
+    x, y, th = (float(v) for v in ref.pose_at(ref.project(
+        *(float(c) for c in stack.lanes[la].position_at(s0)))[0]))
+    stack.ego = EgoState(x, y, th, 0.0, v0)
+    blocked = []
+    for _ in range(n_max):
+        s, _ = stack._localise([])
+        stack.station_now = s
+        if stack.lane_id == lb and s > stack._wp_station(dst) + 15.0:
+            return blocked, True
+        act = Action(time=0.0, state=State.LANE_KEEP, speed_cap=cap, planner="on_road",
+                     goal=Goal("lane", stack._lane_index(stack.lane_id), s + 20.0, "keep"))
+        kind, status, why, _, res = stack._motion(act, s, [], stack._costmap_window([]), [])
+        if status == "BLOCKED":
+            blocked.append((stack.lane_id, round(s, 1), why))
+        stack._advance(kind, res, cap)
+    return blocked, False
+
+
+@pytest.fixture(scope="module")
+def turn_stack():
+    return Stack(final_event_scenario(), StackParams(perception="perfect"))
+
+
+def test_every_turn_the_mission_takes_has_a_feasible_on_road_plan(turn_stack):
+    """The class of defect: at a turn (an exit, the sharp polyline corner it makes) the
+    on-road planner found no feasible trajectory. Every exit the full mission's routes
+    take, driven by the motion layer alone from its approach: never BLOCKED, and Boss
+    gets through into the next lane."""
+    exits = _route_exits(turn_stack)
+    assert ("13.1.3", "14.2.1") in exits and len(exits) >= 10
+    bad = {}
+    for src, dst in exits:
+        blocked, through = _drive_through(turn_stack, src, dst)
+        if blocked or not through:
+            bad[(src, dst)] = (through, blocked[:2])
+    assert not bad, bad
+
+
+def test_boss_turns_from_montana_st_onto_utah_st_at_speed(turn_stack):
+    """The reproducer of the perfect-perception run's failure (13.1.3 -> 14.2.1): Boss on
+    Montana St 24 m before the turn at 8.4 m/s (where it was BLOCKED, every trajectory
+    leaving the road to the right within 2.5 m)."""
+    from boss_tutorial.motion.onroad import EgoState
+    blocked, through = _drive_through(turn_stack, "13.1.3", "14.2.1", back_m=24.0)
+    assert through and not blocked, blocked
+    stack = turn_stack
+    x, y, th = (float(v) for v in stack.lanes["13.1"].pose_at(77.2))
+    stack.ego = EgoState(x, y, th, 0.0, 8.4)
+    stack.lane_id = "13.1"
+    from boss_tutorial.behavior.executive import Action, Goal, State
+    act = Action(time=0.0, state=State.LANE_KEEP, speed_cap=8.9, planner="on_road",
+                 goal=Goal("lane", 0, 97.0, "keep"))
+    _, status, why, _, _ = stack._motion(act, 77.2, [], stack._costmap_window([]), [])
+    assert status != "BLOCKED", why

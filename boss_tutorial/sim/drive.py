@@ -19,6 +19,7 @@ from ..motion.lattice import car_lattice, plan_parking, recovery_goals
 from ..motion.onroad import EgoState
 from ..motion.velocity import SpeedLimits
 from .localise import _wrap
+from .roadmap import round_corners
 
 
 def corner_speed(lane, s_from: float, limits: SpeedLimits | None = None,
@@ -114,10 +115,14 @@ class MotionGlue:
             stop_at = None
         adjacent = ()
         if lane_id != self.lane_id:
-            adjacent = (self._chain(self.lane_id)[0],)
+            adjacent = (round_corners(self._chain(self.lane_id)[0]),)
         prev = self.prev_offset if self.prev_lane_goal == lane_id else None
         # the speed into the corners ahead (the turn of an exit, a polyline corner)
         cap = min(action.speed_cap, max(corner_speed(lane, s_on), 1.0))
+        # the planner's reference line: the corners rounded (its stop is the line's end)
+        lane = round_corners(lane)
+        if stop_at is not None:
+            stop_at = lane.length
         try:
             res = onroad.plan(ego, lane, costmap, tracks, adjacent=adjacent,
                               limits=self._limits(cap), params=params,
@@ -132,7 +137,7 @@ class MotionGlue:
 
     def _brake(self, s: float, tracks, costmap, failures):
         """Come to a stop in the current lane (the on-road planner with a 0.1 m/s cap)."""
-        lane, _ = self._chain(self.lane_id)
+        lane = round_corners(self._chain(self.lane_id)[0])
         try:
             res = onroad.plan(self.ego, lane, costmap, tracks, limits=self._limits(0.0),
                               params=self.onroad_params, weights=self.p.weights,

@@ -208,7 +208,9 @@ def road_map(net, lane_width_m: float, shoulder_m: float = 1.0,
 def polyline_corners(points, corner_m: float = 12.0, min_turn_rad: float = 0.05) -> list:
     """The paved inside of every corner of a lane's polyline [edu]: the triangle of the
     corner waypoint and the points ``corner_m`` back and ahead along its two segments (at
-    most half of each, so that neighbouring corners do not overlap).
+    most half of each, so that neighbouring corners do not overlap, and at least half
+    the shorter one: the ends of the arc tangent to both segments that
+    :func:`boss_tutorial.sim.drive.corner_speed` takes for the road's curve).
 
     An RNDF lane is a polyline of sparse waypoints; the road between them is a curve, and
     a car that follows it cuts each corner of the polyline on its inside. Only the band
@@ -232,7 +234,55 @@ def polyline_corners(points, corner_m: float = 12.0, min_turn_rad: float = 0.05)
         turn = abs(math.atan2(u[0] * w[1] - u[1] * w[0], float(u @ w)))
         if turn < min_turn_rad:
             continue
-        back = pts[i] - u / lu * min(corner_m, lu / 2)
-        ahead = pts[i] + w / lw * min(corner_m, lw / 2)
+        arc = min(lu, lw) / 2           # where the arc tangent to both segments meets them
+        back = pts[i] - u / lu * max(min(corner_m, lu / 2), arc)
+        ahead = pts[i] + w / lw * max(min(corner_m, lw / 2), arc)
         out.append(np.array([back, pts[i], ahead]))
     return out
+
+
+def round_corners(lane, step_m: float = 1.0):
+    """The lane's polyline with every corner replaced by the arc tangent to both of its
+    segments at half the shorter one from the corner [edu]: the curve
+    :func:`boss_tutorial.sim.drive.corner_speed` assumes and :func:`polyline_corners` pave.
+
+    The on-road planner places its goals along the reference line with the line's
+    heading; on a polyline the heading turns gradually between segment midpoints while
+    the position follows the segments, so a goal just before a corner points across the
+    road and every trajectory to it leaves the lane. On the rounded line position and
+    heading agree.
+
+    Examples
+    --------
+    >>> from boss_tutorial.world.tracks import Lane
+    >>> r = round_corners(Lane([(0.0, 0.0), (20.0, 0.0), (20.0, 20.0)]))
+    >>> round(r.length, 2), [round(float(v), 2) for v in r.pose_at(r.length / 2)]
+    (35.7, [17.07, 2.93, 0.79])
+    """
+    from ..world.tracks import Lane
+
+    pts = lane.points
+    out = [pts[0]]
+    for i in range(1, len(pts) - 1):
+        u, w = pts[i] - pts[i - 1], pts[i + 1] - pts[i]
+        lu, lw = float(np.hypot(*u)), float(np.hypot(*w))
+        u, w = u / lu, w / lw
+        turn = math.atan2(u[0] * w[1] - u[1] * w[0], float(u @ w))
+        if abs(turn) < 1e-3:
+            out.append(pts[i])
+            continue
+        a = min(lu, lw) / 2
+        R = a / math.tan(abs(turn) / 2)
+        side = math.copysign(1.0, turn)
+        centre = pts[i] - a * u + side * R * np.array([-u[1], u[0]])
+        th0 = math.atan2(u[1], u[0])
+        n = max(2, int(math.ceil(R * abs(turn) / step_m)) + 1)
+        th = th0 + np.linspace(0.0, turn, n)
+        out += list(centre + side * R * np.column_stack([np.sin(th), -np.cos(th)]))
+    out.append(pts[-1])
+    keep = [out[0]]
+    for p in out[1:]:
+        if np.hypot(*(p - keep[-1])) > 1e-6:
+            keep.append(p)
+    return Lane(np.array(keep), lane_id=lane.lane_id)
+

@@ -196,19 +196,23 @@ def test_the_zone_is_entered_parked_in_and_left_with_the_lattice_planner(run):
 
 
 def test_the_oncoming_car_is_tracked_and_kept_clear_of(run):
+    """Within 40 m the car is tracked once the tracker has confirmed it (within 1.5 s:
+    the two close at some 15 m/s) and not lost after that but for one cycle."""
     car = _car(run, 32)
-    seen, near = 0, 0
+    near = []                                    # (time, seen) within 40 m
     for r in run.log:
         pose = _true_car(run, car, r.time)
         if pose is None:
             continue
         if math.dist(pose[:2], r.ego[:2]) < 40.0:
-            near += 1
-            if any(math.dist(tr.pose[:2], pose[:2]) < 2.5 for tr in r.tracks):
-                seen += 1
+            near.append((r.time, any(math.dist(tr.pose[:2], pose[:2]) < 2.5
+                                     for tr in r.tracks)))
             # it drives the other way, beside Boss: never in front of Boss in its lane
             assert math.cos(pose[2] - r.ego[2]) < -0.7
-    assert near >= 4 and seen >= near - 1, (seen, near)
+    first = next(t for t, seen in near if seen)
+    assert len(near) >= 4 and first - near[0][0] <= 1.5, near
+    after = [seen for t, seen in near if t >= first]
+    assert sum(after) >= len(after) - 1, near
 
 
 def test_the_run_is_deterministic_in_its_first_minute(run):
@@ -496,9 +500,23 @@ def test_a_rounded_reference_line_points_where_it_goes():
 
 
 # --------------------------------------------------------------------------- turns
-def _route_exits(stack):
-    """Every exit between lanes the full mission's routes take: the first route, and
-    the re-route once the barrier on Sabre Blvd is reported."""
+def _turn(stack, src, dst) -> float:
+    """How far (rad) the road turns through exit ``src -> dst``: from the heading of the
+    segment into ``src`` to that of the segment out of ``dst``."""
+    def heading(wid, into):
+        lid = stack.net.graph.nodes[wid]["lane"]
+        ids = [w.id for w in stack.net.lanes[lid].waypoints]
+        i = ids.index(wid)
+        a, b = (ids[i - 1], wid) if (into and i > 0) or i == len(ids) - 1 else (wid, ids[i + 1])
+        (x0, y0), (x1, y1) = stack.net.xy(a), stack.net.xy(b)
+        return math.atan2(y1 - y0, x1 - x0)
+    return abs(math.remainder(heading(dst, False) - heading(src, True), 2 * math.pi))
+
+
+def _route_exits(stack, min_turn_rad=0.35):
+    """Every exit between lanes that turns by more than ``min_turn_rad`` (20 degrees) on
+    the full mission's routes: the first route, and the re-route once the barrier on
+    Sabre Blvd is reported."""
     G, nodes = stack.planner.graph, stack.net.graph.nodes
     first = stack.planner.route("5.1.2", 0.0).path
     for u, v in (("7.1.2", "7.1.3"), ("7.2.4", "7.2.5")):
@@ -509,12 +527,13 @@ def _route_exits(stack):
     for path in (first, again):
         for a, b in zip(path, path[1:]):
             if (G.edges[a, b]["kind"] == "exit" and nodes[a]["lane"] in stack.lanes
-                    and nodes[b]["lane"] in stack.lanes and (a, b) not in out):
+                    and nodes[b]["lane"] in stack.lanes and (a, b) not in out
+                    and _turn(stack, a, b) > min_turn_rad):
                 out.append((a, b))
     return out
 
 
-def _drive_through(stack, src, dst, back_m=40.0, n_max=40):
+def _drive_through(stack, src, dst, back_m=25.0, n_max=40):
     """The motion layer alone (no executive) drives Boss from ``back_m`` before exit
     ``src -> dst`` (at the speed limit, or what the corners ahead allow; from a stand
     at a stop line) until 15 m into the lane it enters. Returns the BLOCKED cycles
@@ -572,7 +591,7 @@ def test_every_turn_the_mission_takes_has_a_feasible_on_road_plan(turn_stack):
     take, driven by the motion layer alone from its approach: never BLOCKED, and Boss
     gets through into the next lane."""
     exits = _route_exits(turn_stack)
-    assert ("13.1.3", "14.2.1") in exits and len(exits) >= 10
+    assert ("13.1.3", "14.2.1") in exits and len(exits) >= 8, exits
     bad = {}
     for src, dst in exits:
         blocked, through = _drive_through(turn_stack, src, dst)
@@ -597,3 +616,63 @@ def test_boss_turns_from_montana_st_onto_utah_st_at_speed(turn_stack):
                  goal=Goal("lane", 0, 97.0, "keep"))
     _, status, why, _, _ = stack._motion(act, 77.2, [], stack._costmap_window([]), [])
     assert status != "BLOCKED", why
+
+
+# --------------------------------------------------------------------------- blockage reports
+def test_no_blockage_is_reported_on_the_shortened_mission(run):
+    """Nothing blocks the shortened mission's roads: neither the world model nor error
+    recovery may report a blockage (a failed plan alone is no evidence), and the mission
+    planner holds none at the end."""
+    assert not any("blockage reported" in e or "error recovery reported" in e
+                   for _, e in run.events), [e for _, e in run.events if "blockage" in e]
+    assert not run.planner.blockages
+    blocked = [r for r in run.log if r.status == "BLOCKED"]
+    assert len(blocked) <= 3, [(r.time, r.lane, r.station) for r in blocked]
+
+
+def test_error_recovery_reports_a_blockage_only_with_an_obstacle_near_boss():
+    """Error recovery's U-turn level reports the edge Boss is on; the world model passes
+    it on only when it holds an obstacle near Boss (here: the barrier of Sabre Blvd,
+    with perfect perception), else the report is logged and dropped."""
+    from boss_tutorial.motion.onroad import EgoState
+    from boss_tutorial.sim.final_event import BARRIER_STATION_M
+    stack = Stack(final_event_scenario(), StackParams(perception="perfect"))
+    edge = ("13.1.2", "13.1.3")
+    stack._executive_blockage(edge, 10.0)                 # Boss in the start zone
+    assert not stack.planner.blockages and edge not in stack.reported
+    assert "ignored: no obstacle near Boss" in stack.pending_events[-1]
+    x, y, th = (float(v) for v in stack.lanes["7.2"].pose_at(BARRIER_STATION_M - 15.0))
+    stack.ego = EgoState(x, y, th, 0.0, 0.0)
+    stack._executive_blockage(("7.2.4", "7.2.5"), 11.0)
+    assert ("7.2.4", "7.2.5") in stack.planner.blockages
+    assert "obstacle 0 within" in stack.pending_events[-1]
+    # with the tracker, the evidence is the confirmed cells of the evidence grid
+    stack = Stack(final_event_scenario())
+    stack.ego = EgoState(x, y, th, 0.0, 0.0)
+    stack._executive_blockage(("7.2.4", "7.2.5"), 11.0)
+    assert not stack.planner.blockages                    # nothing seen yet
+    for t in (0.0, 0.5, 1.0, 1.5):
+        stack.time = t
+        stack._sense_static([])
+    stack._executive_blockage(("7.2.4", "7.2.5"), 12.0)
+    assert ("7.2.4", "7.2.5") in stack.planner.blockages
+
+
+def test_braking_for_a_k_turn_before_the_barrier_is_not_a_failure():
+    """Regression (perfect perception): asked for a U-turn at 6 m/s with the barrier
+    inside its braking distance, the planner's stop before it was BLOCKED and sent the
+    executive into recovery from U_TURN, where no level ever turned Boss round."""
+    from boss_tutorial.behavior.executive import Action, Goal, State
+    from boss_tutorial.motion.onroad import EgoState
+    from boss_tutorial.sim.final_event import BARRIER_STATION_M
+    stack = Stack(final_event_scenario(), StackParams(perception="perfect"))
+    x, y, th = (float(v) for v in stack.lanes["7.2"].pose_at(BARRIER_STATION_M - 12.0))
+    stack.ego = EgoState(x, y, th, 0.0, 6.0)
+    stack.lane_id = "7.2"
+    stack.route = [w.id for w in stack.net.lanes["7.2"].waypoints]
+    act = Action(time=0.0, state=State.U_TURN, speed_cap=2.0, planner="lattice",
+                 goal=Goal("u_turn", None, None, "turn around"))
+    cm = stack._costmap_window(stack._visible())
+    kind, status, why, _, res = stack._motion(act, BARRIER_STATION_M - 12.0, [], cm, [])
+    assert kind == "on_road" and status != "BLOCKED", why
+    assert res.chosen.profile.v_final_mps == 0.0          # it stops

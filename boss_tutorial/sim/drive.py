@@ -64,6 +64,18 @@ def corner_speed(lane, s_from: float, limits: SpeedLimits | None = None,
     return v
 
 
+def _stretch(lane, s0: float, s1: float):
+    """The part of ``lane`` between stations ``s0`` and ``s1`` (clipped to the lane)."""
+    from ..world.tracks import Lane
+    s0, s1 = max(s0, 0.0), min(s1, lane.length)
+    if s1 - s0 < 1.0:
+        return lane
+    inner = [p for p, s in zip(lane.points, lane.s) if s0 + 0.05 < s < s1 - 0.05]
+    a, b = lane.position_at(s0), lane.position_at(s1)
+    pts = [(float(a[0]), float(a[1]))] + inner + [(float(b[0]), float(b[1]))]
+    return Lane(np.array(pts), lane_id=lane.lane_id)
+
+
 class MotionGlue:
     """Motion and vehicle (a part of the stack; see the module)."""
 
@@ -119,8 +131,10 @@ class MotionGlue:
         prev = self.prev_offset if self.prev_lane_goal == lane_id else None
         # the speed into the corners ahead (the turn of an exit, a polyline corner)
         cap = min(action.speed_cap, max(corner_speed(lane, s_on), 1.0))
-        # the planner's reference line: the corners rounded (its stop is the line's end)
-        lane = round_corners(lane)
+        # the planner's reference line: the stretch about Boss (a lane that loops, as Main
+        # Circle does, passes the same place twice), its corners rounded (its stop is the
+        # line's end)
+        lane = round_corners(_stretch(lane, s_on - 20.0, s_on + params.L_max_m + 40.0))
         if stop_at is not None:
             stop_at = lane.length
         try:
@@ -137,7 +151,9 @@ class MotionGlue:
 
     def _brake(self, s: float, tracks, costmap, failures):
         """Come to a stop in the current lane (the on-road planner with a 0.1 m/s cap)."""
-        lane = round_corners(self._chain(self.lane_id)[0])
+        lane, _ = self._chain(self.lane_id)
+        s_on, _ = lane.project(self.ego.x, self.ego.y)
+        lane = round_corners(_stretch(lane, s_on - 20.0, s_on + 60.0))
         try:
             res = onroad.plan(self.ego, lane, costmap, tracks, limits=self._limits(0.0),
                               params=self.onroad_params, weights=self.p.weights,

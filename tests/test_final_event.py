@@ -676,3 +676,12 @@ def test_braking_for_a_k_turn_before_the_barrier_is_not_a_failure():
     kind, status, why, _, res = stack._motion(act, BARRIER_STATION_M - 12.0, [], cm, [])
     assert kind == "on_road" and status != "BLOCKED", why
     assert res.chosen.profile.v_final_mps == 0.0          # it stops
+
+
+def test_each_cycle_records_the_cost_map_window_the_replay_draws(run):
+    from boss_tutorial.viz.replay import costmap_window
+    for r in run.log[::50]:
+        x0, y0, side = costmap_window(r)
+        assert (x0, y0) == r.costmap_origin and r.costmap_shape == (160, 160)
+        assert side == 160 * r.costmap_resolution == 80.0
+        assert x0 < r.ego[0] < x0 + side and y0 < r.ego[1] < y0 + side

@@ -12,6 +12,11 @@ once (:func:`boss_tutorial.motion.onroad.road_costmap`, whose origin is a multip
 resolution too): a cell is road (cost 1) when it lies within its half width of some
 centre-line or inside a zone's perimeter, off-road (lethal) otherwise.
 
+An RNDF lane is a polyline of sparse waypoints, and a car cannot follow a polyline's
+corner: :func:`road_map` paves the inside of every corner (:func:`polyline_corners`) and
+of every exit's turn, and :func:`round_corners` gives the planner a reference line with
+the corners replaced by arcs that lie on that paved road.
+
 Examples
 --------
 >>> from boss_tutorial.world.tracks import Lane

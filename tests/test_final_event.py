@@ -13,7 +13,7 @@ import time
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from boss_tutorial.behavior.distance_keeping import FollowParams
@@ -25,7 +25,7 @@ from boss_tutorial.sim.final_event import SHORT_CHECKPOINTS, final_event_scenari
 from boss_tutorial.sim.intersections import find_intersections
 from boss_tutorial.sim.roadmap import RoadMap
 from boss_tutorial.sim.scenario import LaneCar
-from boss_tutorial.sim.stack import Stack, run_stack
+from boss_tutorial.sim.stack import Stack, StackParams, run_stack
 from boss_tutorial.world.costmap import CostMap
 from boss_tutorial.world.evidence import EvidenceGrid
 from boss_tutorial.world.inflation import Footprint, box_polygon
@@ -196,19 +196,23 @@ def test_the_zone_is_entered_parked_in_and_left_with_the_lattice_planner(run):
 
 
 def test_the_oncoming_car_is_tracked_and_kept_clear_of(run):
+    """Within 40 m the car is tracked once the tracker has confirmed it (within 1.5 s:
+    the two close at some 15 m/s) and not lost after that but for one cycle."""
     car = _car(run, 32)
-    seen, near = 0, 0
+    near = []                                    # (time, seen) within 40 m
     for r in run.log:
         pose = _true_car(run, car, r.time)
         if pose is None:
             continue
         if math.dist(pose[:2], r.ego[:2]) < 40.0:
-            near += 1
-            if any(math.dist(tr.pose[:2], pose[:2]) < 2.5 for tr in r.tracks):
-                seen += 1
+            near.append((r.time, any(math.dist(tr.pose[:2], pose[:2]) < 2.5
+                                     for tr in r.tracks)))
             # it drives the other way, beside Boss: never in front of Boss in its lane
             assert math.cos(pose[2] - r.ego[2]) < -0.7
-    assert near >= 4 and seen >= near - 1, (seen, near)
+    first = next(t for t, seen in near if seen)
+    assert len(near) >= 4 and first - near[0][0] <= 1.5, near
+    after = [seen for t, seen in near if t >= first]
+    assert sum(after) >= len(after) - 1, near
 
 
 def test_the_run_is_deterministic_in_its_first_minute(run):
@@ -432,3 +436,267 @@ def test_a_lane_car_leaves_the_course_at_the_end_of_its_lanes():
         assert abs(d) < 1e-6 and s <= length + 1e-9
     for t in (t_end + 0.1, t_end + 10.0, t_end + 1000.0):
         assert all(tr.id != car.track_id for tr in stack._cars(t))
+# --------------------------------------------------------------------------- corners
+def _corner_arc(p0, p1, p2, n=60):
+    """The arc tangent to both segments of the corner p1 at half the shorter one from it
+    (what ``corner_speed`` drives), as (n, 3) poses (x, y, heading)."""
+    p0, p1, p2 = (np.asarray(p, dtype=float) for p in (p0, p1, p2))
+    u, w = p1 - p0, p2 - p1
+    lu, lw = np.hypot(*u), np.hypot(*w)
+    u, w = u / lu, w / lw
+    a = min(lu, lw) / 2
+    turn = math.atan2(u[0] * w[1] - u[1] * w[0], float(u @ w))
+    R = a / math.tan(abs(turn) / 2)
+    side = math.copysign(1.0, turn)                      # +1: a left turn
+    start = p1 - a * u
+    centre = start + side * R * np.array([-u[1], u[0]])
+    th0 = math.atan2(u[1], u[0])
+    th = th0 + np.linspace(0.0, turn, n)
+    pts = centre + side * R * np.column_stack([np.sin(th), -np.cos(th)])
+    return np.column_stack([pts, th])
+
+
+@settings(max_examples=40, deadline=None)
+@given(l1=st.floats(6.0, 80.0), l2=st.floats(6.0, 80.0), turn=st.floats(0.1, 1.9),
+       left=st.booleans())
+def test_a_car_driving_the_arc_of_any_polyline_corner_stays_on_the_road(l1, l2, turn, left):
+    """The class of defect behind Boss stuck at sharp RNDF corners: the road map was the
+    band about the polyline only, whose inside of a corner is a notch no car's footprint
+    gets through. Oracle: the footprint (+ the planner's margin) of a car on the arc
+    tangent to both segments, rasterised cell by cell, touches no lethal cell."""
+    from boss_tutorial.sim.roadmap import polyline_corners
+    assume(min(l1, l2) / 2 / math.tan(turn / 2) >= 1 / 0.19)    # a car can drive it
+    th = turn if left else -turn
+    p0, p1 = np.array([0.0, 0.0]), np.array([l1, 0.0])
+    p2 = p1 + l2 * np.array([math.cos(th), math.sin(th)])
+    W = 3.66
+    u, w = (p1 - p0) / l1, (p2 - p1) / l2
+    lane = Lane([p0 - 10 * u, p0, p1, p2, p2 + 10 * w])   # straight on beyond the corner
+    rm = RoadMap([lane], [W / 2 + 1.0], polyline_corners(lane.points), resolution=0.5)
+    lo = np.floor(lane.points.min(axis=0) / 0.5).astype(int) - 20
+    hi = np.ceil(lane.points.max(axis=0) / 0.5).astype(int) + 20
+    cm = rm.window(int(lo[0]), int(lo[1]), int(hi[0] - lo[0]), int(hi[1] - lo[1]))
+    world = StaticWorld(cm, Footprint(5.1, 2.0, 1.0, "rear_axle"))
+    arc = _corner_arc(p0, p1, p2)
+    assert world.first_collision(arc, 0.25) == -1
+    # and without the paved corners the road is too narrow for it at sharp corners
+    if turn > 1.0 and min(l1, l2) > 30.0:
+        bare = RoadMap([lane], [W / 2 + 1.0], resolution=0.5).window(
+            int(lo[0]), int(lo[1]), int(hi[0] - lo[0]), int(hi[1] - lo[1]))
+        assert StaticWorld(bare, world.footprint).first_collision(arc, 0.25) >= 0
+
+
+def test_a_rounded_reference_line_points_where_it_goes():
+    """On a polyline the heading turns between segment midpoints while the position turns
+    at the waypoint: a goal just before a corner points across the road (the Montana St
+    -> Utah St failure). On the rounded line heading and direction of travel agree."""
+    from boss_tutorial.sim.roadmap import round_corners
+    rng = np.random.default_rng(3)
+    worst_polyline = 0.0
+    for _ in range(20):
+        heading = np.cumsum(rng.uniform(-1.5, 1.5, 5))      # turns of up to 86 degrees
+        steps = rng.uniform(12.0, 40.0, 5)[:, None] * np.column_stack(
+            [np.cos(heading), np.sin(heading)])
+        pts = np.vstack([[0.0, 0.0], np.cumsum(steps, axis=0)])
+        for lane in (Lane(pts), round_corners(Lane(pts))):
+            s = np.linspace(0.5, lane.length - 0.5, 400)
+            x, y = lane.position_at(s)
+            x2, y2 = lane.position_at(s + 0.05)
+            err = np.abs(np.remainder(lane.heading_at(s + 0.025) - np.arctan2(y2 - y, x2 - x)
+                                      + np.pi, 2 * np.pi) - np.pi)
+            if lane.lane_id is None and len(lane.points) == len(pts):
+                worst_polyline = max(worst_polyline, float(err.max()))
+            else:
+                assert err.max() < 0.1, err.max()
+        # and it stays near the polyline (it cuts each corner on its inside)
+        r = round_corners(Lane(pts))
+        assert max(abs(Lane(pts).project(px, py)[1]) for px, py in r.points) < 6.0
+    assert worst_polyline > 0.3            # the polyline itself does not
+
+
+# --------------------------------------------------------------------------- turns
+def _turn(stack, src, dst) -> float:
+    """How far (rad) the road turns through exit ``src -> dst``: from the heading of the
+    segment into ``src`` to that of the segment out of ``dst``."""
+    def heading(wid, into):
+        lid = stack.net.graph.nodes[wid]["lane"]
+        ids = [w.id for w in stack.net.lanes[lid].waypoints]
+        i = ids.index(wid)
+        a, b = (ids[i - 1], wid) if (into and i > 0) or i == len(ids) - 1 else (wid, ids[i + 1])
+        (x0, y0), (x1, y1) = stack.net.xy(a), stack.net.xy(b)
+        return math.atan2(y1 - y0, x1 - x0)
+    return abs(math.remainder(heading(dst, False) - heading(src, True), 2 * math.pi))
+
+
+def _route_exits(stack, min_turn_rad=0.35):
+    """Every exit between lanes that turns by more than ``min_turn_rad`` (20 degrees) on
+    the full mission's routes: the first route, and the re-route once the barrier on
+    Sabre Blvd is reported."""
+    G, nodes = stack.planner.graph, stack.net.graph.nodes
+    first = stack.planner.route("5.1.2", 0.0).path
+    for u, v in (("7.1.2", "7.1.3"), ("7.2.4", "7.2.5")):
+        stack.planner.report_blockage(u, v, 0.0)
+    stack.planner.k = stack.planner.checkpoints.index(20)
+    again = stack.planner.route("7.1.3", 0.0).path
+    out = []
+    for path in (first, again):
+        for a, b in zip(path, path[1:]):
+            if (G.edges[a, b]["kind"] == "exit" and nodes[a]["lane"] in stack.lanes
+                    and nodes[b]["lane"] in stack.lanes and (a, b) not in out
+                    and _turn(stack, a, b) > min_turn_rad):
+                out.append((a, b))
+    return out
+
+
+def _drive_through(stack, src, dst, back_m=25.0, n_max=40):
+    """The motion layer alone (no executive) drives Boss from ``back_m`` before exit
+    ``src -> dst`` (at the speed limit, or what the corners ahead allow; from a stand
+    at a stop line) until 15 m into the lane it enters. Returns the BLOCKED cycles
+    ``(lane, station, rejections)`` and whether it got through."""
+    from boss_tutorial.behavior.executive import Action, Goal, State
+    from boss_tutorial.motion.onroad import EgoState
+    from boss_tutorial.sim.drive import corner_speed
+    from boss_tutorial.sim.roadmap import round_corners
+    net = stack.net
+    la, lb = net.graph.nodes[src]["lane"], net.graph.nodes[dst]["lane"]
+    wa = [w.id for w in net.lanes[la].waypoints]
+    wb = [w.id for w in net.lanes[lb].waypoints]
+    stack.route = wa[:wa.index(src) + 1] + wb[wb.index(dst):]
+    stack._chain_cache, stack._exit_taken = {}, None
+    stack.passed_stop = set(net.lanes[la].stops)
+    stack.lane_id, stack.prev_offset, stack.prev_lane_goal = la, None, None
+    lim = stack.sc.mission.speed_limits.get(net.lanes[la].segment)
+    cap = lim.max_mps if lim else 10.0
+    s_exit = stack._wp_station(src)
+    if src in net.stops:             # from a stand at the stop line
+        s0, v0 = stack._stop_point(la) or s_exit - 4.6, 0.0
+        stack.passed_stop = set(net.lanes[la].stops)
+        s0 = max(s0, 0.5)
+    else:
+        s0 = max(s_exit - back_m, 0.5)
+        v0 = min(cap, corner_speed(stack._chain(la)[0], s0))
+    # on the lane's rounded centre-line (a polyline's heading is off near its corners)
+    ref = round_corners(stack.lanes[la])
+    x, y, th = (float(v) for v in ref.pose_at(ref.project(
+        *(float(c) for c in stack.lanes[la].position_at(s0)))[0]))
+    stack.ego = EgoState(x, y, th, 0.0, v0)
+    blocked = []
+    for _ in range(n_max):
+        s, _ = stack._localise([])
+        stack.station_now = s
+        if stack.lane_id == lb and s > stack._wp_station(dst) + 15.0:
+            return blocked, True
+        act = Action(time=0.0, state=State.LANE_KEEP, speed_cap=cap, planner="on_road",
+                     goal=Goal("lane", stack._lane_index(stack.lane_id), s + 20.0, "keep"))
+        kind, status, why, _, res = stack._motion(act, s, [], stack._costmap_window([]), [])
+        if status == "BLOCKED":
+            blocked.append((stack.lane_id, round(s, 1), why))
+        stack._advance(kind, res, cap)
+    return blocked, False
+
+
+@pytest.fixture(scope="module")
+def turn_stack():
+    return Stack(final_event_scenario(), StackParams(perception="perfect"))
+
+
+def test_every_turn_the_mission_takes_has_a_feasible_on_road_plan(turn_stack):
+    """The class of defect: at a turn (an exit, the sharp polyline corner it makes) the
+    on-road planner found no feasible trajectory. Every exit the full mission's routes
+    take, driven by the motion layer alone from its approach: never BLOCKED, and Boss
+    gets through into the next lane."""
+    exits = _route_exits(turn_stack)
+    assert ("13.1.3", "14.2.1") in exits and len(exits) >= 8, exits
+    bad = {}
+    for src, dst in exits:
+        blocked, through = _drive_through(turn_stack, src, dst)
+        if blocked or not through:
+            bad[(src, dst)] = (through, blocked[:2])
+    assert not bad, bad
+
+
+def test_boss_turns_from_montana_st_onto_utah_st_at_speed(turn_stack):
+    """The reproducer of the perfect-perception run's failure (13.1.3 -> 14.2.1): Boss on
+    Montana St 24 m before the turn at 8.4 m/s (where it was BLOCKED, every trajectory
+    leaving the road to the right within 2.5 m)."""
+    from boss_tutorial.motion.onroad import EgoState
+    blocked, through = _drive_through(turn_stack, "13.1.3", "14.2.1", back_m=24.0)
+    assert through and not blocked, blocked
+    stack = turn_stack
+    x, y, th = (float(v) for v in stack.lanes["13.1"].pose_at(77.2))
+    stack.ego = EgoState(x, y, th, 0.0, 8.4)
+    stack.lane_id = "13.1"
+    from boss_tutorial.behavior.executive import Action, Goal, State
+    act = Action(time=0.0, state=State.LANE_KEEP, speed_cap=8.9, planner="on_road",
+                 goal=Goal("lane", 0, 97.0, "keep"))
+    _, status, why, _, _ = stack._motion(act, 77.2, [], stack._costmap_window([]), [])
+    assert status != "BLOCKED", why
+
+
+# --------------------------------------------------------------------------- blockage reports
+def test_no_blockage_is_reported_on_the_shortened_mission(run):
+    """Nothing blocks the shortened mission's roads: neither the world model nor error
+    recovery may report a blockage (a failed plan alone is no evidence), and the mission
+    planner holds none at the end."""
+    assert not any("blockage reported" in e or "error recovery reported" in e
+                   for _, e in run.events), [e for _, e in run.events if "blockage" in e]
+    assert not run.planner.blockages
+    blocked = [r for r in run.log if r.status == "BLOCKED"]
+    assert len(blocked) <= 3, [(r.time, r.lane, r.station) for r in blocked]
+
+
+def test_error_recovery_reports_a_blockage_only_with_an_obstacle_near_boss():
+    """Error recovery's U-turn level reports the edge Boss is on; the world model passes
+    it on only when it holds an obstacle near Boss (here: the barrier of Sabre Blvd,
+    with perfect perception), else the report is logged and dropped."""
+    from boss_tutorial.motion.onroad import EgoState
+    from boss_tutorial.sim.final_event import BARRIER_STATION_M
+    stack = Stack(final_event_scenario(), StackParams(perception="perfect"))
+    edge = ("13.1.2", "13.1.3")
+    stack._executive_blockage(edge, 10.0)                 # Boss in the start zone
+    assert not stack.planner.blockages and edge not in stack.reported
+    assert "ignored: no obstacle near Boss" in stack.pending_events[-1]
+    x, y, th = (float(v) for v in stack.lanes["7.2"].pose_at(BARRIER_STATION_M - 15.0))
+    stack.ego = EgoState(x, y, th, 0.0, 0.0)
+    stack._executive_blockage(("7.2.4", "7.2.5"), 11.0)
+    assert ("7.2.4", "7.2.5") in stack.planner.blockages
+    assert "obstacle 0 within" in stack.pending_events[-1]
+    # with the tracker, the evidence is the confirmed cells of the evidence grid
+    stack = Stack(final_event_scenario())
+    stack.ego = EgoState(x, y, th, 0.0, 0.0)
+    stack._executive_blockage(("7.2.4", "7.2.5"), 11.0)
+    assert not stack.planner.blockages                    # nothing seen yet
+    for t in (0.0, 0.5, 1.0, 1.5):
+        stack.time = t
+        stack._sense_static([])
+    stack._executive_blockage(("7.2.4", "7.2.5"), 12.0)
+    assert ("7.2.4", "7.2.5") in stack.planner.blockages
+
+
+def test_braking_for_a_k_turn_before_the_barrier_is_not_a_failure():
+    """Regression (perfect perception): asked for a U-turn at 6 m/s with the barrier
+    inside its braking distance, the planner's stop before it was BLOCKED and sent the
+    executive into recovery from U_TURN, where no level ever turned Boss round."""
+    from boss_tutorial.behavior.executive import Action, Goal, State
+    from boss_tutorial.motion.onroad import EgoState
+    from boss_tutorial.sim.final_event import BARRIER_STATION_M
+    stack = Stack(final_event_scenario(), StackParams(perception="perfect"))
+    x, y, th = (float(v) for v in stack.lanes["7.2"].pose_at(BARRIER_STATION_M - 12.0))
+    stack.ego = EgoState(x, y, th, 0.0, 6.0)
+    stack.lane_id = "7.2"
+    stack.route = [w.id for w in stack.net.lanes["7.2"].waypoints]
+    act = Action(time=0.0, state=State.U_TURN, speed_cap=2.0, planner="lattice",
+                 goal=Goal("u_turn", None, None, "turn around"))
+    cm = stack._costmap_window(stack._visible())
+    kind, status, why, _, res = stack._motion(act, BARRIER_STATION_M - 12.0, [], cm, [])
+    assert kind == "on_road" and status != "BLOCKED", why
+    assert res.chosen.profile.v_final_mps == 0.0          # it stops
+
+
+def test_each_cycle_records_the_cost_map_window_the_replay_draws(run):
+    from boss_tutorial.viz.replay import costmap_window
+    for r in run.log[::50]:
+        x0, y0, side = costmap_window(r)
+        assert (x0, y0) == r.costmap_origin and r.costmap_shape == (160, 160)
+        assert side == 160 * r.costmap_resolution == 80.0
+        assert x0 < r.ego[0] < x0 + side and y0 < r.ego[1] < y0 + side

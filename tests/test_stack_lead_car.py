@@ -53,3 +53,32 @@ def test_boss_stops_at_its_line_and_goes_only_once_the_car_has_crossed(run):
     # when Boss proceeds, the car is beyond the intersection box on lane 2.1
     x, y, _ = car.pose(run.scenario.network, t_go)
     assert y - run.scenario.center[1] > run.scenario.geo.lane_width + car.length / 2
+
+
+def test_the_lead_survives_a_noisy_heading_and_its_gap_and_speed_are_conservative():
+    # on the Final Event one filter update turned the slower car's track by 60 deg: it
+    # stopped being the lead for two cycles, Boss sped up and the true gap fell to 5.35 m
+    from boss_tutorial.sim.stack import Stack
+    from boss_tutorial.world.tracks import Track
+
+    stack = Stack(lead_car_scenario())
+    lane = stack.lanes[stack.lane_id]
+    s = 10.0
+    heading = float(lane.heading_at(s + 20.0))
+
+    def track(turn, id_=7, speed=3.0):
+        x, y, _ = (float(v) for v in lane.pose_at(s + 20.0))
+        return Track(id_, (x, y, heading + turn), speed=speed, observed_moving=True)
+
+    def lead(tracks):
+        return stack._observation(s, stack._next_node(s), tracks, []).lead
+
+    front = stack.vehicle.length_m - stack.vehicle.rear_overhang_m
+    first = lead([track(0.0)])
+    margin = 2 * stack.p.tracker.sigma_m
+    assert first.gap == pytest.approx(20.0 - 4.8 / 2 - front - margin)
+    turned = lead([track(math.radians(60))])              # one noisy update
+    assert turned is not None and turned.speed == pytest.approx(3.0 * 0.5)
+    assert lead([track(math.pi)]) is None                 # driving towards Boss: not a lead
+    stack._lead_id = None
+    assert lead([track(math.radians(60), id_=8)]) is None  # a new track must face the lane

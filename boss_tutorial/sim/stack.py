@@ -204,6 +204,7 @@ class Stack(RoadLocalisation, WorldGlue, ZoneGlue, MotionGlue):
         self.station_now = None
         self.checkpoints_reached: list = []
         self._lattice = None
+        self._lead_id = None             # the track that was the lead vehicle last cycle
         # Boss
         lane = self.lanes[scenario.start_lane]
         x, y, th = (float(v) for v in lane.pose_at(scenario.start_station))
@@ -305,15 +306,25 @@ class Stack(RoadLocalisation, WorldGlue, ZoneGlue, MotionGlue):
         chain, _ = self._chain(self.lane_id)
         vp = self.vehicle
         front_off = vp.length_m - vp.rear_overhang_m
-        # lead vehicle: a track ahead in Boss's lane, driving the same way
-        lead = None
+        # lead vehicle: a track ahead in Boss's lane, driving the same way (within 45 deg;
+        # last cycle's lead keeps the role while it is not driving towards Boss: a track's
+        # heading is its filtered velocity's, and one noisy update can turn it by 60 deg).
+        # What Boss keeps its distance to is conservative [edu]: the gap less the tracker's
+        # position uncertainty (2 sigma), the speed along the lane (the heading's error
+        # only lowers it).
+        lead, lead_id = None, None
+        margin = 2 * self.p.tracker.sigma_m if self.p.perception == "tracker" else 0.0
         for tr in tracks:
             ts, td = chain.project(tr.pose[0], tr.pose[1])
-            same = abs(_wrap(tr.pose[2] - float(chain.heading_at(ts)))) < math.pi / 4
+            turn = abs(_wrap(tr.pose[2] - float(chain.heading_at(ts))))
+            same = turn < math.pi / 4 or (tr.id == self._lead_id and turn < math.pi / 2)
             if same and abs(td) < self.W / 2 and ts > s:
-                gap = ts - tr.length / 2 - (s + front_off)
+                gap = ts - tr.length / 2 - (s + front_off) - margin
                 if lead is None or gap < lead.gap:
-                    lead = LeadVehicle(gap=gap, speed=tr.speed, queued=False)
+                    lead = LeadVehicle(gap=gap, speed=tr.speed * math.cos(turn),
+                                       queued=False)
+                    lead_id = tr.id
+        self._lead_id = lead_id
         # stop line and intersection
         stop_d, view = None, None
         sp = self._stop_point(self.lane_id) if self.zone is None else None

@@ -73,3 +73,34 @@ def path_cost(graph, path) -> float:
     for a, b in zip(path, path[1:]):
         total += dict(graph.successors(a)).get(b, math.inf)
     return total
+
+
+# -- footprints, by brute force (the stack's collision checks) ---------------------------
+def box(x, y, th, length, width):
+    """The 4 corners of a ``length`` x ``width`` rectangle centred at (x, y), heading th."""
+    c, s = math.cos(th), math.sin(th)
+    pts = [(length / 2, width / 2), (-length / 2, width / 2), (-length / 2, -width / 2),
+           (length / 2, -width / 2)]
+    return np.array([(x + c * a - s * b, y + s * a + c * b) for a, b in pts])
+
+
+def ego_box(pose):
+    """Boss's footprint (5.1 x 2.0 m, rear axle 1.0 m from the back) at a rear-axle pose."""
+    x, y, th = pose[:3]
+    shift = 5.1 / 2 - 1.0                     # rear axle -> footprint centre
+    return box(x + shift * math.cos(th), y + shift * math.sin(th), th, 5.1, 2.0)
+
+
+def samples(poly, n=15):
+    """Points filling a rectangle given by its 4 corners."""
+    a, b, d = poly[0], poly[1], poly[3]
+    u, v = np.meshgrid(np.linspace(0, 1, n), np.linspace(0, 1, n))
+    return a + u.ravel()[:, None] * (b - a) + v.ravel()[:, None] * (d - a)
+
+
+def inside(points, poly):
+    """Points strictly inside a convex polygon (either orientation)."""
+    e = np.roll(poly, -1, axis=0) - poly
+    rel = points[:, None, :] - poly[None, :, :]
+    cross = e[None, :, 0] * rel[..., 1] - e[None, :, 1] * rel[..., 0]
+    return np.all(cross > 1e-9, axis=1) | np.all(cross < -1e-9, axis=1)

@@ -16,6 +16,7 @@ import pytest
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
+from oracles import ego_box, inside, samples
 from boss_tutorial.behavior.distance_keeping import FollowParams
 from boss_tutorial.behavior.executive import BehavioralExecutive, LeadVehicle, Observation
 from boss_tutorial.behavior.lane_change import TrackInLane
@@ -44,25 +45,6 @@ def run():
 
 
 # --------------------------------------------------------------------------- oracles
-def _ego_box(pose):
-    x, y, th = pose[:3]
-    shift = 5.1 / 2 - 1.0                     # rear axle -> footprint centre
-    return box_polygon(x + shift * math.cos(th), y + shift * math.sin(th), th, 5.1, 2.0)
-
-
-def _samples(poly, n=15):
-    a, b, d = poly[0], poly[1], poly[3]
-    u, v = np.meshgrid(np.linspace(0, 1, n), np.linspace(0, 1, n))
-    return a + u.ravel()[:, None] * (b - a) + v.ravel()[:, None] * (d - a)
-
-
-def _inside(points, poly):
-    e = np.roll(poly, -1, axis=0) - poly
-    rel = points[:, None, :] - poly[None, :, :]
-    cross = e[None, :, 0] * rel[..., 1] - e[None, :, 1] * rel[..., 0]
-    return np.all(cross > 1e-9, axis=1) | np.all(cross < -1e-9, axis=1)
-
-
 def _true_car(run, car, t):
     """The car's true footprint centre and heading at ``t`` from its script, or None
     before its script started."""
@@ -109,13 +91,13 @@ def test_its_checkpoints_are_reached_in_order_where_they_are(run):
 def test_no_collision_with_any_car(run):
     cars = run.scenario.lane_cars
     for r in run.log[1:]:
-        pts = _samples(_ego_box(r.ego))
+        pts = samples(ego_box(r.ego))
         for car in cars:
             pose = _true_car(run, car, r.time)
             if pose is None:
                 continue
             box = box_polygon(*pose, car.length, car.width)
-            assert not _inside(pts, box).any(), (r.time, car.track_id)
+            assert not inside(pts, box).any(), (r.time, car.track_id)
     assert not any("COLLISION" in e for _, e in run.events)
 
 

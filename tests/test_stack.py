@@ -11,6 +11,7 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
+from oracles import box, ego_box, inside, samples
 from boss_tutorial.behavior.executive import GOAL_KINDS, TRANSITIONS, Action, State
 from boss_tutorial.behavior.recovery import ROAD_LEVELS
 from boss_tutorial.sim.stack import StackParams, run_stack, small_scenario
@@ -31,42 +32,14 @@ def blocked_run():
 
 
 # --------------------------------------------------------------------------- oracles
-def _box(x, y, th, length, width):
-    c, s = math.cos(th), math.sin(th)
-    pts = [(length / 2, width / 2), (-length / 2, width / 2), (-length / 2, -width / 2),
-           (length / 2, -width / 2)]
-    return np.array([(x + c * a - s * b, y + s * a + c * b) for a, b in pts])
-
-
-def _ego_box(pose):
-    x, y, th = pose[:3]
-    shift = 5.1 / 2 - 1.0                     # rear axle -> footprint centre
-    return _box(x + shift * math.cos(th), y + shift * math.sin(th), th, 5.1, 2.0)
-
-
-def _samples(poly, n=15):
-    """Points filling a rectangle given by its 4 corners (brute force)."""
-    a, b, d = poly[0], poly[1], poly[3]
-    u, v = np.meshgrid(np.linspace(0, 1, n), np.linspace(0, 1, n))
-    return a + u.ravel()[:, None] * (b - a) + v.ravel()[:, None] * (d - a)
-
-
-def _inside(points, poly):
-    """Points strictly inside a convex polygon (either orientation)."""
-    e = np.roll(poly, -1, axis=0) - poly
-    rel = points[:, None, :] - poly[None, :, :]
-    cross = e[None, :, 0] * rel[..., 1] - e[None, :, 1] * rel[..., 0]
-    return np.all(cross > 1e-9, axis=1) | np.all(cross < -1e-9, axis=1)
-
-
 def _overlap(p, q):
-    return bool(_inside(_samples(p), q).any() or _inside(_samples(q), p).any())
+    return bool(inside(samples(p), q).any() or inside(samples(q), p).any())
 
 
 def _car_box(sc, car, t):
     u, _ = car.station(t, sc.geo)
     x, y, th = sc.geo.pose(car.approach, u)
-    return _box(x + sc.center[0], y + sc.center[1], th, sc.geo.car_length, sc.geo.car_width)
+    return box(x + sc.center[0], y + sc.center[1], th, sc.geo.car_length, sc.geo.car_width)
 
 
 def _poses_between(run):
@@ -99,7 +72,7 @@ def test_boss_never_overlaps_the_obstacle_or_the_other_car(run):
     sc = run.scenario
     obstacles = [ob.polygon().vertices for ob in sc.obstacles]
     for t, pose in _poses_between(run):
-        ego = _ego_box(pose)
+        ego = ego_box(pose)
         for ob in obstacles:
             assert not _overlap(ego, ob), f"overlaps the obstacle at t = {t}"
         for car in sc.cars:
@@ -107,9 +80,9 @@ def test_boss_never_overlaps_the_obstacle_or_the_other_car(run):
 
 
 def test_the_overlap_oracle_itself_detects_an_overlap():
-    a = _box(0.0, 0.0, 0.0, 4.0, 2.0)
-    assert _overlap(a, _box(3.0, 0.5, 0.3, 4.0, 2.0))
-    assert not _overlap(a, _box(5.0, 0.0, 0.0, 4.0, 2.0))
+    a = box(0.0, 0.0, 0.0, 4.0, 2.0)
+    assert _overlap(a, box(3.0, 0.5, 0.3, 4.0, 2.0))
+    assert not _overlap(a, box(5.0, 0.0, 0.0, 4.0, 2.0))
 
 
 def test_waits_at_the_stop_line_while_the_other_car_has_precedence(run):
@@ -186,7 +159,7 @@ def test_blocked_road_error_recovery_takes_over_and_the_log_says_why(blocked_run
     assert any(a.cycle >= 1 and a.level == 1 for a in recs)
     sc = blocked_run.scenario
     barrier = sc.obstacles[0].polygon().vertices
-    assert all(not _overlap(_ego_box(p), barrier) for _, p in _poses_between(blocked_run))
+    assert all(not _overlap(ego_box(p), barrier) for _, p in _poses_between(blocked_run))
 
 
 

@@ -22,7 +22,8 @@ from boss_tutorial.world.evidence import fill_polygon as _fill
 from boss_tutorial.world.evidence import project_many as _project_many
 from boss_tutorial.world.inflation import Box
 from boss_tutorial.world.tracks import Lane
-from test_stack import _ego_box, _overlap, _poses_between
+from oracles import ego_box
+from test_stack import _overlap, _poses_between
 
 T_LIMIT = 100.0
 
@@ -69,7 +70,7 @@ def test_error_recovery_is_short_and_the_ladder_never_wraps(run):
 def test_boss_never_touches_the_barrier(run):
     barrier = run.scenario.obstacles[0].polygon().vertices
     for t, pose in _poses_between(run):
-        assert not _overlap(_ego_box(pose), barrier), f"overlaps the barrier at t = {t}"
+        assert not _overlap(ego_box(pose), barrier), f"overlaps the barrier at t = {t}"
     assert not any("COLLISION" in e for _, e in run.events)
 
 

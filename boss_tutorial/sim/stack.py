@@ -231,6 +231,13 @@ class Stack(RoadLocalisation, WorldGlue, ZoneGlue, MotionGlue):
         self.uturn_target = None          # the lane a K-turn under way ends in
 
     # ------------------------------------------------------------------ mission
+    def _reach_checkpoint(self, cp: str, events, how: str = "") -> None:
+        """Tell the mission planner Boss reached checkpoint waypoint ``cp``; log it."""
+        cid = self.planner.checkpoints[self.planner.k]
+        self.planner.arrive(cp)
+        self.checkpoints_reached.append((cid, cp, self.time))
+        events.append(f"checkpoint {cid} reached ({cp}{how}): value function recomputed")
+
     def _mission(self, s: float, events, failures) -> str:
         cp_done = False
         if not self.planner.done:
@@ -239,22 +246,14 @@ class Stack(RoadLocalisation, WorldGlue, ZoneGlue, MotionGlue):
             if self.zone is not None and lane == self.zone.spot:
                 # a spot's checkpoint: reached when Boss stands parked in the spot
                 if self.executive.state == State.PARK and self._manoeuvre_done():
-                    cid = self.planner.checkpoints[self.planner.k]
-                    self.planner.arrive(cp)
-                    self.checkpoints_reached.append((cid, cp, self.time))
+                    self._reach_checkpoint(cp, events, f", parked in spot {lane}")
                     cp_done = True
-                    events.append(f"checkpoint {cid} reached ({cp}, parked in spot "
-                                  f"{lane}): value function recomputed")
             elif lane == self.lane_id and self.zone is None:
                 i = [w.id for w in self.net.lanes[lane].waypoints].index(cp)
                 front = s + self.vehicle.length_m - self.vehicle.rear_overhang_m
                 if front >= self.lanes[lane].s[i]:
-                    cid = self.planner.checkpoints[self.planner.k]
-                    self.planner.arrive(cp)
-                    self.checkpoints_reached.append((cid, cp, self.time))
+                    self._reach_checkpoint(cp, events)
                     cp_done = True
-                    events.append(f"checkpoint {cid} reached ({cp}): value function "
-                                  f"recomputed")
         if self.planner.done:
             if cp_done:
                 events.append("mission complete")

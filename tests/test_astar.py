@@ -56,17 +56,26 @@ def test_path_is_connected_and_avoids_lethal_cells():
     assert path_cost(grid, r.path) == r.cost
 
 
-@settings(max_examples=60, deadline=None, derandomize=True)
-@given(seed=st.integers(0, 10**6), h=st.integers(1, 12), w=st.integers(1, 12))
-def test_astar_equals_networkx_dijkstra(seed, h, w):
+def random_problem(seed, h, w):
+    """A random h x w cost grid and two random free cells of it: ``(cost, grid, s, g)``,
+    or None when every cell is lethal."""
     rng = np.random.default_rng(seed)
     cost = random_costs(rng, h, w)
     free = np.argwhere(np.isfinite(cost))
     if len(free) < 1:
-        return
+        return None
     (sy, sx), (gy, gx) = free[rng.integers(len(free))], free[rng.integers(len(free))]
     grid = GridGraph(cost)
-    s, g = grid.state(int(sx), int(sy)), grid.state(int(gx), int(gy))
+    return cost, grid, grid.state(int(sx), int(sy)), grid.state(int(gx), int(gy))
+
+
+@settings(max_examples=60, deadline=None, derandomize=True)
+@given(seed=st.integers(0, 10**6), h=st.integers(1, 12), w=st.integers(1, 12))
+def test_astar_equals_networkx_dijkstra(seed, h, w):
+    problem = random_problem(seed, h, w)
+    if problem is None:  # every cell lethal
+        return
+    cost, grid, s, g = problem
     expected = nx_cost(nx_grid(cost), s, g)
     r = astar(grid, s, g)
     d = dijkstra(grid, s, g)
@@ -220,14 +229,10 @@ class _Renamed:
 @given(seed=st.integers(0, 10**6), h=st.integers(1, 10), w=st.integers(1, 10))
 def test_flat_array_and_dictionary_paths_agree_with_the_oracle(seed, h, w):
     """The same loop over flat tables (dense ids) and over dictionaries (any states)."""
-    rng = np.random.default_rng(seed)
-    cost = random_costs(rng, h, w)
-    free = np.argwhere(np.isfinite(cost))
-    if len(free) < 1:
+    problem = random_problem(seed, h, w)
+    if problem is None:  # every cell lethal
         return
-    (sy, sx), (gy, gx) = free[rng.integers(len(free))], free[rng.integers(len(free))]
-    grid = GridGraph(cost)
-    s, g = grid.state(int(sx), int(sy)), grid.state(int(gx), int(gy))
+    cost, grid, s, g = problem
     assert isinstance(state_tables(grid, s, g)[0], list)  # dense ids: flat arrays
     explicit = ExplicitGraph([(u, v, c) for u in range(grid.num_states)
                               for v, c in grid.successors(u)] + [(s, s, 0), (g, g, 0)],
@@ -273,12 +278,10 @@ class _NumpyCosts:
 @settings(max_examples=30, deadline=None)
 @given(seed=st.integers(0, 10**6), h=st.integers(2, 9), w=st.integers(2, 9))
 def test_numpy_costs_and_float_heuristics_give_the_oracle_cost(seed, h, w):
-    rng = np.random.default_rng(seed)
-    cost = random_costs(rng, h, w)
-    free = np.argwhere(np.isfinite(cost))
-    (sy, sx), (gy, gx) = free[rng.integers(len(free))], free[rng.integers(len(free))]
-    grid = GridGraph(cost)
-    s, g = grid.state(int(sx), int(sy)), grid.state(int(gx), int(gy))
+    problem = random_problem(seed, h, w)
+    if problem is None:  # every cell lethal
+        return
+    cost, grid, s, g = problem
     expected = nx_cost(nx_grid(cost), s, g)
     numpy_graph = astar(_NumpyCosts(grid), s, g)
     halved = astar(grid, s, g, heuristic=lambda a, b: 0.5 * grid.heuristic(a, b))

@@ -181,3 +181,25 @@ def test_bad_input_is_rejected():
         run_stack(small_scenario(), t_max=0.0)
     with pytest.raises(ValueError, match="obstacle"):
         small_scenario("wall")
+
+
+def test_boss_stops_with_its_front_bumper_half_a_metre_before_the_first_stop_line():
+    # the on-road planner's reference is a rounded stretch of the chain; its stop must keep
+    # its distance before the chain's end (it had moved to the stretch's end, and Boss
+    # stood with its front bumper on the line)
+    from boss_tutorial.sim.final_event import final_event_scenario
+    from boss_tutorial.sim.stack import Stack
+    from boss_tutorial.world.tracks import Lane
+
+    stack = Stack(final_event_scenario(short=True))
+    while stack.time < 45.0 and stack.executive.state != State.STOP:
+        stack.step()
+    assert stack.executive.state == State.STOP and stack.lane_id == "2.1"
+    net = stack.net
+    ids = [w.id for w in net.lanes["2.1"].waypoints]
+    line = Lane([net.xy(w) for w in ids])
+    front = stack.vehicle.length_m - stack.vehicle.rear_overhang_m
+    x, y, th = stack.ego.x, stack.ego.y, stack.ego.theta
+    s_front, _ = line.project(x + front * math.cos(th), y + front * math.sin(th))
+    s_line = float(line.s[ids.index("2.1.4")])                # the stop line
+    assert s_line - s_front == pytest.approx(0.5, abs=0.15)

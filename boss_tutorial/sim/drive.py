@@ -132,11 +132,13 @@ class MotionGlue:
         # the speed into the corners ahead (the turn of an exit, a polyline corner)
         cap = min(action.speed_cap, max(corner_speed(lane, s_on), 1.0))
         # the planner's reference line: the stretch about Boss (a lane that loops, as Main
-        # Circle does, passes the same place twice), its corners rounded (its stop is the
-        # line's end)
+        # Circle does, passes the same place twice), its corners rounded
+        to_end = None if stop_at is None else lane.length - stop_at  # (before the chain ends)
         lane = round_corners(_stretch(lane, s_on - 20.0, s_on + params.L_max_m + 40.0))
-        if stop_at is not None:
-            stop_at = lane.length
+        if to_end is not None:
+            # the stop is that far before the stretch's end too (the chain ends within
+            # it): at a stop line and a dead end, the front bumper 0.5 m before the end
+            stop_at = max(lane.length - to_end, 0.0)
         try:
             res = onroad.plan(ego, lane, costmap, tracks, adjacent=adjacent,
                               limits=self._limits(cap), params=params,

@@ -1,4 +1,5 @@
-"""Independent oracles for the search tests.
+"""Independent oracles for the tests: the search graphs (networkx), footprints by brute
+force for the stack, and a graph wrapper that counts edge scans.
 
 The networkx grid here is built from the cost array alone, by its own loops over the
 Moving AI rules, without calling GridGraph, so a bug in GridGraph's numpy construction or
@@ -104,3 +105,18 @@ def inside(points, poly):
     rel = points[:, None, :] - poly[None, :, :]
     cross = e[None, :, 0] * rel[..., 1] - e[None, :, 1] * rel[..., 0]
     return np.all(cross > 1e-9, axis=1) | np.all(cross < -1e-9, axis=1)
+
+
+class SuccessorCounter:
+    """A graph that counts its ``successors()`` calls (edge scans, rhs rescans) in
+    ``scans`` and passes everything else on to the graph it wraps."""
+
+    def __init__(self, graph):
+        self.graph, self.scans = graph, 0
+
+    def __getattr__(self, name):
+        return getattr(self.graph, name)
+
+    def successors(self, s):
+        self.scans += 1
+        return self.graph.successors(s)

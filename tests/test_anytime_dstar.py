@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
-from oracles import nx_cost, nx_grid, path_cost, random_costs
+from oracles import SuccessorCounter, nx_cost, nx_grid, path_cost, random_costs
 
 from boss_tutorial.paths import data_path
 from boss_tutorial.search import BUDGET_EXHAUSTED, NO_PATH, SOLVED, ExplicitGraph, Trace
@@ -545,27 +545,13 @@ def test_incremental_rhs_is_the_minimum_over_successors(seed, h, w, eps, mode, o
     check_result(planner, r, optimal(grid, planner.start, g))
 
 
-class ScanCounter:
-    """A graph that counts successors() calls (rhs rescans) and passes the rest on."""
-
-    def __init__(self, graph):
-        self.graph, self.scans = graph, 0
-
-    def __getattr__(self, name):
-        return getattr(self.graph, name)
-
-    def successors(self, s):
-        self.scans += 1
-        return self.graph.successors(s)
-
-
 def test_cheaper_edges_and_dearer_unused_edges_rescan_nothing():
     """Issue 15: update_edges ran UpdateState(u) with a full rescan for every changed
     edge. A cheaper edge only offers a new minimum (rhs = min(rhs, c + g)); a dearer edge
     that rhs(u) did not come through changes nothing."""
     graph = ExplicitGraph([("S", "A", 5), ("A", "G", 5), ("S", "B", 4), ("B", "A", 1),
                            ("B", "G", 9), ("S", "C", 1), ("C", "G", 20)])
-    counted = ScanCounter(graph)
+    counted = SuccessorCounter(graph)
     planner = AnytimeDStar(counted, "S", "G", epsilon=1.0)
     assert planner.plan().cost == 10
     counted.scans = 0

@@ -16,6 +16,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from oracles import SuccessorCounter
 from boss_tutorial.paths import data_path
 from boss_tutorial.search import SOLVED, ExplicitGraph, astar
 from boss_tutorial.search.anytime_dstar import AnytimeDStar
@@ -281,20 +282,6 @@ class CountingQueue:
         self.queue.push(s, key)
 
 
-class CountingGrid:
-    """A GridGraph that counts successors() calls (edge scans)."""
-
-    def __init__(self, grid):
-        self.grid, self.successor_scans = grid, 0
-
-    def __getattr__(self, name):
-        return getattr(self.grid, name)
-
-    def successors(self, s):
-        self.successor_scans += 1
-        return self.grid.successors(s)
-
-
 @pytest.mark.parametrize("cls", [DStarLite, AnytimeDStar])
 def test_no_key_is_pushed_unchanged(cls):
     rng = np.random.default_rng(4)
@@ -314,10 +301,10 @@ def test_no_key_is_pushed_unchanged(cls):
 def test_adstar_over_consistent_expansions_scan_no_successor_lists():
     """Issue 15: UpdateState rescanned every predecessor's successors. A first plan expands
     only over-consistent states, whose predecessors now update rhs = min(rhs, c + g)."""
-    grid = CountingGrid(GridGraph.from_strings(["........", "..####..", "........"]))
+    grid = SuccessorCounter(GridGraph.from_strings(["........", "..####..", "........"]))
     p = AnytimeDStar(grid, grid.state(0, 0), grid.state(7, 2), epsilon=1.0)
     done, n = p.compute_or_improve_path()
-    assert done and n > 10 and grid.successor_scans == 0
+    assert done and n > 10 and grid.scans == 0
 
 
 COSTS = st.one_of(st.integers(-3, 40000), st.sampled_from([INF, -INF, float("nan"), 2.5, "7",

@@ -81,6 +81,7 @@ from .astar import validate_endpoints
 from .budget import check_budget, check_epsilon, check_schedule
 from .graph import check_edge_changes, heuristic_violation
 from .queue import PriorityQueue
+from .tables import StateValues
 from .result import BUDGET_EXHAUSTED, NO_PATH, SOLVED, Iteration, PlanResult
 from .greedy import best_successor, greedy_path
 
@@ -182,8 +183,10 @@ class AnytimeDStar:
 
     Attributes
     ----------
-    g, rhs : dict
-        Cost-to-goal estimate and one-step look-ahead (missing = infinity).
+    g, rhs : StateValues
+        Cost-to-goal estimate and one-step look-ahead, infinity where none is set; read
+        like dictionaries (``planner.g[s]``, ``planner.rhs.get(s, inf)``). On a grid the
+        values are a flat list (:mod:`.tables`), which the search reads directly.
     OPEN : PriorityQueue
         Inconsistent states not yet expanded in this episode, by :meth:`key`.
     CLOSED, INCONS : set
@@ -258,8 +261,9 @@ class AnytimeDStar:
     # -- the paper's procedures ----------------------------------------------------------
     def initialize(self) -> None:
         """Main()'s first lines: g = rhs = inf, rhs(s_goal) = 0, eps = eps_0, OPEN = {s_goal}."""
-        self.g: dict = {}
-        self.rhs: dict = {self.goal: 0}
+        self.g = StateValues.for_graph(self.graph, self.start, self.goal)
+        self.rhs = StateValues.for_graph(self.graph, self.start, self.goal)
+        self.rhs[self.goal] = 0
         self.OPEN = PriorityQueue()
         self.CLOSED: set = set()
         self.INCONS: set = set()
@@ -281,15 +285,19 @@ class AnytimeDStar:
 
     def h(self, s) -> int:
         """h(s_start, s): the heuristic from the robot to ``s`` (a backward search)."""
-        return self.graph.heuristic(self.start, s)
+        return self.h_start(s)
 
     def prepare_heuristic(self) -> None:
-        """Tell a graph that keeps per-state heuristic tables (the lattice's
-        ``heuristic_from``) that s_start is the fixed end, so that it builds them now,
-        outside the search, and not for the goal (A*'s end). Other graphs need nothing."""
+        """``h(s_start, s)`` as a function of ``s``, kept as ``self.h_start`` and made
+        again when the start moves or edges change: the graph's ``heuristic_from(s_start)``
+        where it has one (the grid looks its tables up once; the lattice builds its
+        per-state tables now, outside the search, and not for the goal, A*'s end), else
+        ``heuristic(s_start, s)``."""
         heuristic_from = getattr(self.graph, "heuristic_from", None)
         if heuristic_from is not None:
-            heuristic_from(self.start)
+            self.h_start = heuristic_from(self.start)
+        else:
+            self.h_start = partial(self.graph.heuristic, self.start)
 
     def key(self, s) -> tuple:
         """key(s), scaled by ``eps_den``: exact integers, ordered like the paper's keys.
@@ -311,8 +319,8 @@ class AnytimeDStar:
         >>> k = planner.key("A"); k, planner.key_in_cost_units(k)
         ((36, 10), (18.0, 10))
         """
-        g, rhs = self.g.get(s, INF), self.rhs.get(s, INF)
-        h = self.graph.heuristic(self.start, s)
+        g, rhs = self.g.table[s], self.rhs.table[s]
+        h = self.h_start(s)
         if g > rhs:
             return (self.eps_den * rhs + self.eps_num * h, rhs)
         return (self.eps_den * (g + h), g)
@@ -330,18 +338,18 @@ class AnytimeDStar:
         OPEN would be harmless but wasteful. ``rhs_is_current=True`` skips the minimum
         over successors: the search passes it after it has lowered rhs(s) incrementally.
         """
-        g, rhs_of, OPEN, trace = self.g, self.rhs, self.OPEN, self.trace
+        g, rhs_of, OPEN, trace = self.g.table, self.rhs.table, self.OPEN, self.trace
         if s != self.goal and not rhs_is_current:
             best = INF
             for s2, c in self.graph.successors(s):
-                v = c + g.get(s2, INF)
+                v = c + g[s2]
                 if v < best:
                     best = v
-            if best != rhs_of.get(s, INF):
+            if best != rhs_of[s]:
                 rhs_of[s] = best
                 if trace is not None:
                     trace.record("set_rhs", s, value=best)
-        g_s, rhs_s = g.get(s, INF), rhs_of.get(s, INF)
+        g_s, rhs_s = g[s], rhs_of[s]
         if g_s != rhs_s:
             if s not in self.CLOSED:
                 key = self.key(s)
@@ -378,7 +386,8 @@ class AnytimeDStar:
         (bool, int)
             Whether the loop finished, and how many states it expanded.
         """
-        OPEN, CLOSED, g, rhs, goal = self.OPEN, self.CLOSED, self.g, self.rhs, self.goal
+        OPEN, CLOSED, goal = self.OPEN, self.CLOSED, self.goal
+        g, rhs = self.g.table, self.rhs.table  # g(s) is g[s] (a flat list on a grid)
         predecessors = self.graph.predecessors
         update_state, key = self.update_state, self.key
         trace = self.trace
@@ -388,7 +397,7 @@ class AnytimeDStar:
         start = self.start
         start_values, k_start = None, None
         while True:
-            g_start, rhs_start = g.get(start, INF), rhs.get(start, INF)
+            g_start, rhs_start = g[start], rhs[start]
             if (g_start, rhs_start) != start_values:  # key(s_start) changes with them only
                 start_values, k_start = (g_start, rhs_start), key(start)
             k, s = OPEN.peek()
@@ -402,7 +411,7 @@ class AnytimeDStar:
             ):
                 return False, expansions
             OPEN.remove(s)
-            g_s, rhs_s = g.get(s, INF), rhs.get(s, INF)
+            g_s, rhs_s = g[s], rhs[s]
             expansions += 1
             if recording:
                 trace.record("expand", s, g=g_s, rhs=rhs_s, key=self.key_in_cost_units(k))
@@ -418,7 +427,7 @@ class AnytimeDStar:
                 # to do when rhs(s') does not change.
                 for s2, c in predecessors(s):
                     v = c + rhs_s
-                    if v < rhs.get(s2, INF) and s2 != goal:
+                    if v < rhs[s2] and s2 != goal:
                         rhs[s2] = v
                         if recording:
                             trace.record("set_rhs", s2, value=v)
@@ -430,7 +439,7 @@ class AnytimeDStar:
                     trace.record("set_g", s, value=INF)
                 # Only a predecessor whose rhs came through s needs the full minimum.
                 for s2, c in predecessors(s):
-                    if rhs.get(s2, INF) == c + g_old:
+                    if rhs[s2] == c + g_old:
                         update_state(s2)
                 update_state(s)  # s itself: now over-consistent, back into OPEN
         return True, expansions
@@ -530,19 +539,20 @@ class AnytimeDStar:
         if significant and self.on_significant == "replan":
             self._restart()
             return
-        g, rhs = self.g, self.rhs
+        self.prepare_heuristic()  # (a lattice's h reads the map)
+        g, rhs = self.g.table, self.rhs.table
         for u, v, old, new in changed:
             if u == self.goal:
                 continue                       # rhs(s_goal) = 0 whatever its edges cost
-            rhs_u = rhs.get(u, INF)
+            rhs_u = rhs[u]
             if new < old:                      # cheaper: a new candidate for the minimum
-                value = new + g.get(v, INF)
+                value = new + g[v]
                 if value < rhs_u:
                     rhs[u] = value
                     if recording:
                         self.trace.record("set_rhs", u, value=value)
                     self.update_state(u, rhs_is_current=True)
-            elif rhs_u != INF and rhs_u == old + g.get(v, INF):
+            elif rhs_u != INF and rhs_u == old + g[v]:
                 self.update_state(u)           # dearer, and rhs(u) came through it
         self._pending = True
         if significant:
@@ -708,11 +718,11 @@ class AnytimeDStar:
         eps = self.epsilon
         if cost == 0:
             return 1.0
-        g, rhs, h = self.g, self.rhs, self.h
+        g, rhs, h = self.g.table, self.rhs.table, self.h_start
         lower = INF
         for states in (self.OPEN, self.INCONS):
             for s in states:
-                v = min(g.get(s, INF), rhs.get(s, INF)) + h(s)
+                v = min(g[s], rhs[s]) + h(s)
                 if v < lower:
                     lower = v
         if lower == INF or lower <= 0:
@@ -721,7 +731,7 @@ class AnytimeDStar:
 
     def best_successor(self, s) -> tuple:
         """``(argmin, min)`` over the successors s' of ``s`` of c(s, s') + g(s')."""
-        return best_successor(self.graph, self.g, s)
+        return best_successor(self.graph, self.g.table, s)
 
     def extract_path(self, edge_costs: list | None = None) -> tuple:
         """Greedily follow argmin c(s, s') + g(s') from s_start to the goal: ``(path, cost)``.
@@ -731,7 +741,7 @@ class AnytimeDStar:
         RuntimeError
             If the walk revisits a state or reaches a dead end.
         """
-        return greedy_path(self.graph, self.g, self.start, self.goal, edge_costs)
+        return greedy_path(self.graph, self.g.table, self.start, self.goal, edge_costs)
 
     def next_step(self):
         """Where the robot should move next: argmin c(s_start, s') + g(s') (None at the

@@ -45,6 +45,7 @@ from heapq import heappop, heappush
 
 from .graph import zero_heuristic
 from .keys import KEY_BITS, pack_key, unpack_key
+from .tables import is_dense
 from .result import BUDGET_EXHAUSTED, NO_PATH, SOLVED, Iteration, PlanResult
 
 INF = math.inf
@@ -98,17 +99,10 @@ def state_tables(graph, start, goal) -> tuple:
     >>> g["B"], CLOSED["B"]
     (inf, False)
     """
-    if _dense(graph, start, goal):
+    if is_dense(graph, start, goal):
         n = graph.num_states
         return [INF] * n, [None] * n, [False] * n  # (a list reads faster than a bytearray)
     return _Table(INF), _Table(None), _Table(False)
-
-
-def _dense(graph, start, goal) -> bool:
-    """Whether ``graph`` numbers its states ``0 .. num_states - 1`` (and start, goal are)."""
-    n = getattr(graph, "num_states", None)
-    return (isinstance(n, int) and not isinstance(n, bool) and type(start) is int
-            and type(goal) is int and 0 <= start < n and 0 <= goal < n)
 
 
 class _Numbering(dict):
@@ -323,7 +317,7 @@ def astar(graph, start, goal, *, heuristic=None, trace=None, max_expansions=None
     check_budget(max_expansions, time_limit)
     h = heuristic_towards(graph, goal, heuristic)
     view = None
-    dense = _dense(graph, start, goal)
+    dense = is_dense(graph, start, goal)
     # states that are ints >= 0 (a lattice numbering its states as it generates them) are
     # their own ids, with dictionaries for tables; each pushed one is checked below 2**64
     own_ids = not dense and type(start) is int and type(goal) is int and min(start, goal) >= 0

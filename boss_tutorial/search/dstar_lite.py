@@ -48,7 +48,10 @@ without a moving robot):
 * (Speed, not semantics.) ``UpdateVertex(s)`` is called only for a predecessor whose rhs
   changed: with g(s) and rhs(s) as they were, s already is where it belongs (in U exactly
   when inconsistent). A key equal to the one s has in U is not pushed again, and
-  ``Key(s_start)`` is recomputed only when g or rhs of the start changed.
+  ``Key(s_start)`` is recomputed only when g or rhs of the start changed. Before the
+  robot's first move and the first edge change every key in U is exact (``k_m = 0``,
+  and every change of g or rhs re-keyed its state), so ``k_old < k_new`` cannot hold:
+  the first search skips that test and its ``Key(u)`` per expansion.
 * The loop runs while ``rhs(s_start) > g(s_start)``, not ``!=``: the start may stay
   over-consistent, with ``g(s_start) = inf`` and a correct rhs. So this module reads the
   cost from ``rhs(s_start)`` and reports "no path" when ``rhs(s_start) = inf``, although the
@@ -74,6 +77,7 @@ from .astar import validate_endpoints
 from .budget import check_budget
 from .graph import check_edge_changes, heuristic_violation
 from .queue import PriorityQueue
+from .tables import StateValues
 from .result import BUDGET_EXHAUSTED, NO_PATH, SOLVED, Iteration, PlanResult
 from .greedy import best_successor, greedy_path
 
@@ -97,8 +101,10 @@ class DStarLite:
 
     Attributes
     ----------
-    g, rhs : dict
-        Cost-to-goal estimate and one-step look-ahead (a missing state means infinity).
+    g, rhs : StateValues
+        Cost-to-goal estimate and one-step look-ahead, infinity where none is set; read
+        like dictionaries (``planner.g[s]``, ``planner.rhs.get(s, inf)``). On a grid the
+        values are a flat list (:mod:`.tables`), which the search reads directly.
     OPEN : PriorityQueue
         The paper's U: the locally inconsistent states, keyed by :meth:`calculate_key`.
     k_m : int
@@ -106,6 +112,9 @@ class DStarLite:
         moment edge costs changed.
     start, goal, s_last : state
         ``s_last`` is where the robot was when edge costs last changed.
+    keys_exact : bool
+        True until the robot first moves or an edge changes: every key in U is then its
+        state's key now, and the search skips the lazy re-keying test.
 
     Raises
     ------
@@ -140,9 +149,10 @@ class DStarLite:
         """Initialize(): U empty, k_m = 0, g = rhs = inf, rhs(s_goal) = 0, goal in U."""
         self.s_last = self.start
         self.k_m = 0
-        self.h_start = self.heuristic_from_start()
-        self.g: dict = {}
-        self.rhs: dict = {self.goal: 0}
+        self.h_start = self._h_initial = self.heuristic_from_start()
+        self.g = StateValues.for_graph(self.graph, self.start, self.goal)
+        self.rhs = StateValues.for_graph(self.graph, self.start, self.goal)
+        self.rhs[self.goal] = 0
         self.OPEN = PriorityQueue()
         key = self.calculate_key(self.goal)
         self.OPEN.push(self.goal, key)
@@ -160,7 +170,7 @@ class DStarLite:
         >>> planner.calculate_key(1), planner.calculate_key(0)
         ((0, 0), (inf, inf))
         """
-        g, rhs = self.g.get(s, INF), self.rhs.get(s, INF)
+        g, rhs = self.g.table[s], self.rhs.table[s]
         m = g if g < rhs else rhs
         return (m + self.h_start(s) + self.k_m, m)
 
@@ -174,6 +184,15 @@ class DStarLite:
             return heuristic_from(self.start)
         return partial(self.graph.heuristic, self.start)
 
+    @property
+    def keys_exact(self) -> bool:
+        """Whether every key in U is its state's key now, so that the lazy re-keying test
+        cannot fire: true from Initialize() until the robot first moves (a move gives a
+        new ``h_start``) or edges change (:meth:`update_edges` makes ``h_start`` again),
+        while ``k_m = 0``. Every change of g or rhs re-keys its state (UpdateVertex), so
+        only h and k_m can make a key in U stale."""
+        return self.k_m == 0 and self.h_start is self._h_initial
+
     def key(self, s) -> tuple:
         """The key of ``s`` (the name the slides use); see :meth:`calculate_key`."""
         return self.calculate_key(s)
@@ -185,7 +204,7 @@ class DStarLite:
         up to date.)
         """
         OPEN = self.OPEN
-        if self.g.get(u, INF) != self.rhs.get(u, INF):
+        if self.g.table[u] != self.rhs.table[u]:
             key = self.calculate_key(u)
             if OPEN.key_of.get(u) != key:  # insert, or update the key of a queued u
                 OPEN.push(u, key)
@@ -198,16 +217,16 @@ class DStarLite:
 
     # The under-consistent branch and edge increases need rhs(s) = min_s' c(s, s') + g(s').
     def _min_successor_rhs(self, s):
-        g = self.g
+        g = self.g.table
         best = INF
         for s2, c in self.graph.successors(s):
-            v = c + g.get(s2, INF)
+            v = c + g[s2]
             if v < best:
                 best = v
         return best
 
     def _set_rhs(self, s, value) -> None:
-        self.rhs[s] = value
+        self.rhs.table[s] = value
         if self.trace is not None:
             self.trace.record("set_rhs", s, value=value)
 
@@ -238,7 +257,12 @@ class DStarLite:
             Whether the loop finished, and how many states it expanded.
         """
         self.catch_up_start()  # keys in U must be lower bounds for the current start
-        OPEN, g, rhs, goal = self.OPEN, self.g, self.rhs, self.goal
+        # Until the robot first moves (or an edge changes) every key in U is exact: each
+        # change of g or rhs re-keys the state. Then `k_old < Key(u)` cannot hold, and
+        # the test, a Key() computation per expansion, is skipped.
+        rekey = not self.keys_exact
+        OPEN, goal = self.OPEN, self.goal
+        g, rhs = self.g.table, self.rhs.table  # g(s) is g[s] (a flat list on a grid)
         predecessors = self.graph.predecessors
         key = self.calculate_key
         update_vertex = self.update_vertex
@@ -249,7 +273,7 @@ class DStarLite:
         start = self.start
         start_values, k_start = None, None
         while True:
-            g_start, rhs_start = g.get(start, INF), rhs.get(start, INF)
+            g_start, rhs_start = g[start], rhs[start]
             if (g_start, rhs_start) != start_values:  # Key(s_start) changes with them only
                 start_values, k_start = (g_start, rhs_start), key(start)
             k_old, u = OPEN.peek()  # U.TopKey() and U.Top() in one look
@@ -260,13 +284,12 @@ class DStarLite:
                 and time.perf_counter() > deadline
             ):
                 return False, expansions
-            k_new = key(u)
-            if k_old < k_new:  # a stale key, lower than the true one thanks to k_m
-                OPEN.push(u, k_new)
+            if rekey and k_old < (k_new := key(u)):  # stale, and lower thanks to k_m
+                OPEN.push(u, k_new)  # U.Update(u, k_new)
                 if recording:
                     trace.record("open_insert", u, key=k_new)
                 continue
-            g_u, rhs_u = g.get(u, INF), rhs.get(u, INF)
+            g_u, rhs_u = g[u], rhs[u]
             expansions += 1
             if recording:
                 trace.record("expand", u, g=g_u, rhs=rhs_u, key=k_old)
@@ -277,7 +300,7 @@ class DStarLite:
                     trace.record("set_g", u, value=rhs_u)
                 for s, c in predecessors(u):
                     v = c + rhs_u
-                    if v < rhs.get(s, INF) and s != goal:
+                    if v < rhs[s] and s != goal:
                         rhs[s] = v
                         if recording:
                             trace.record("set_rhs", s, value=v)
@@ -289,9 +312,9 @@ class DStarLite:
                 if recording:
                     trace.record("set_g", u, value=INF)
                 for s, c in predecessors(u):
-                    if s != goal and rhs.get(s, INF) == c + g_old:  # rhs(s) relied on g(u)
+                    if s != goal and rhs[s] == c + g_old:  # rhs(s) relied on g(u)
                         v = self._min_successor_rhs(s)
-                        if v != rhs.get(s, INF):
+                        if v != rhs[s]:
                             rhs[s] = v
                             if recording:
                                 trace.record("set_rhs", s, value=v)
@@ -352,16 +375,17 @@ class DStarLite:
         self.k_m += h(self.s_last, self.start)
         self.s_last = self.start
         self.h_start = self.heuristic_from_start()  # (a lattice's h reads the map)
-        g, rhs, goal, recording = self.g, self.rhs, self.goal, self.trace is not None
+        g, rhs, goal = self.g.table, self.rhs.table, self.goal
+        recording = self.trace is not None
         for u, v, c_old, c_new in changed:
             if recording:
                 self.trace.record("edge_change", None, u=u, v=v, old=c_old, new=c_new)
             if u != goal:
-                g_v = g.get(v, INF)
+                g_v = g[v]
                 if c_old > c_new:
-                    if c_new + g_v < rhs.get(u, INF):
+                    if c_new + g_v < rhs[u]:
                         self._set_rhs(u, c_new + g_v)
-                elif rhs.get(u, INF) == c_old + g_v:
+                elif rhs[u] == c_old + g_v:
                     self._set_rhs(u, self._min_successor_rhs(u))
             self.update_vertex(u)
 
@@ -410,7 +434,7 @@ class DStarLite:
                 reason=f"budget exhausted after {expansions} expansions; call plan() again "
                        f"to continue the search",
             )
-        cost = self.rhs.get(self.start, INF)
+        cost = self.rhs[self.start]
         if cost == INF:
             return PlanResult(
                 status=NO_PATH, epsilon=INF, expansions=expansions,
@@ -444,7 +468,7 @@ class DStarLite:
 
     def best_successor(self, s) -> tuple:
         """``(argmin, min)`` over the successors s' of ``s`` of c(s, s') + g(s')."""
-        return best_successor(self.graph, self.g, s)
+        return best_successor(self.graph, self.g.table, s)
 
     def extract_path(self, edge_costs: list | None = None) -> tuple:
         """Follow argmin c(s, s') + g(s') from the start to the goal; ``(path, cost)``.
@@ -455,7 +479,7 @@ class DStarLite:
             If the walk revisits a state or reaches a dead end (it cannot after a finished
             :meth:`compute_shortest_path` with a finite ``rhs(s_start)``).
         """
-        return greedy_path(self.graph, self.g, self.start, self.goal, edge_costs)
+        return greedy_path(self.graph, self.g.table, self.start, self.goal, edge_costs)
 
     def next_step(self):
         """Where the robot should move next (``None`` at the goal or with no path).

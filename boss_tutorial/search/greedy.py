@@ -12,10 +12,13 @@ import math
 INF = math.inf
 
 
-def best_successor(graph, g: dict, s) -> tuple:
+def best_successor(graph, g, s) -> tuple:
     """``(argmin, min)`` over the successors s' of ``s`` of c(s, s') + g(s').
 
-    Ties go to the first successor in the graph's order, so the path is deterministic.
+    ``g`` is read as ``g[s']``: a planner's :class:`~boss_tutorial.search.tables.StateValues`
+    or its ``table`` (``inf`` for a state without a value), or a dictionary of every
+    state. Ties go to the first successor in the graph's order, so the path is
+    deterministic.
 
     Examples
     --------
@@ -26,17 +29,17 @@ def best_successor(graph, g: dict, s) -> tuple:
     """
     best, best_value = None, INF
     for s2, c in graph.successors(s):
-        v = c + g.get(s2, INF)
+        v = c + g[s2]
         if v < best_value:
             best, best_value = s2, v
     return best, best_value
 
 
-def greedy_path(graph, g: dict, start, goal, edge_costs: list | None = None) -> tuple:
+def greedy_path(graph, g, start, goal, edge_costs: list | None = None) -> tuple:
     """Follow argmin c(s, s') + g(s') from ``start`` to ``goal``; return ``(path, cost)``.
 
     ``cost`` is the sum of the edge costs walked; pass a list as ``edge_costs`` to have the
-    cost of each edge appended to it as well.
+    cost of each edge appended to it as well. ``g`` is read as in :func:`best_successor`.
 
     Raises
     ------
@@ -58,7 +61,7 @@ def greedy_path(graph, g: dict, start, goal, edge_costs: list | None = None) -> 
             raise RuntimeError(f"path extraction reached a dead end at {s!r}")
         if s2 in seen:
             raise RuntimeError(f"path extraction loops at {s2!r}")
-        c = value - g.get(s2, INF)
+        c = value - g[s2]
         cost += c
         if edge_costs is not None:
             edge_costs.append(c)

@@ -338,19 +338,15 @@ class AnytimeDStar:
         OPEN would be harmless but wasteful. ``rhs_is_current=True`` skips the minimum
         over successors: the search passes it after it has lowered rhs(s) incrementally.
         """
-        g, rhs_of, OPEN, trace = self.g.table, self.rhs.table, self.OPEN, self.trace
-        if s != self.goal and not rhs_is_current:
-            best = INF
-            for s2, c in self.graph.successors(s):
-                v = c + g[s2]
-                if v < best:
-                    best = v
-            if best != rhs_of[s]:
-                rhs_of[s] = best
+        rhs, trace = self.rhs.table, self.trace
+        if not rhs_is_current and s != self.goal:
+            best = self._min_successor_rhs(s)
+            if best != rhs[s]:
+                rhs[s] = best
                 if trace is not None:
                     trace.record("set_rhs", s, value=best)
-        g_s, rhs_s = g[s], rhs_of[s]
-        if g_s != rhs_s:
+        OPEN = self.OPEN
+        if self.g.table[s] != rhs[s]:
             if s not in self.CLOSED:
                 key = self.key(s)
                 if OPEN.key_of.get(s) != key:  # insert, or re-key s if it is queued
@@ -370,6 +366,16 @@ class AnytimeDStar:
                 self.INCONS.remove(s)
                 if trace is not None:
                     trace.record("incons_remove", s)
+
+    def _min_successor_rhs(self, s):
+        """``min over s' in Succ(s) of c(s, s') + g(s')``: UpdateState's rhs."""
+        g = self.g.table
+        best = INF
+        for s2, c in self.graph.successors(s):
+            v = c + g[s2]
+            if v < best:
+                best = v
+        return best
 
     def compute_or_improve_path(self, max_expansions=None, deadline=None) -> tuple:
         """ComputeOrImprovePath(): expand states until s_start's value is eps-good.
@@ -652,7 +658,7 @@ class AnytimeDStar:
             costs: list = []
             path, cost = self.extract_path(costs)
             violation = heuristic_violation(  # every bound assumes a consistent heuristic
-                path, costs, partial(self.graph.heuristic, self.start), towards="start")
+                path, costs, self.h_start, towards="start")
             if cost > self.g.get(self.start, INF) and violation is None:
                 # The paper's theorem: the greedy path costs at most g(s_start) <= eps * g*.
                 raise RuntimeError(

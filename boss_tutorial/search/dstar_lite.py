@@ -444,7 +444,7 @@ class DStarLite:
         costs: list = []
         path, path_cost = self.extract_path(costs)
         violation = heuristic_violation(
-            path, costs, partial(self.graph.heuristic, self.start), towards="start")
+            path, costs, self.h_start, towards="start")
         if path_cost != cost and violation is None:
             raise RuntimeError(
                 f"the greedy path costs {path_cost} but rhs(s_start) = {cost}: the planner "

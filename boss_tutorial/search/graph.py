@@ -144,10 +144,13 @@ def check_edge_changes(graph, changes) -> list:
                 raise ValueError(f"edge change {tuple(ch)!r}: {end!r} is not a state of the "
                                  f"graph")
         for cost, which in ((old, "old"), (new, "new")):
-            if not (type(cost) is int and cost >= 0):  # the common case needs no more
+            if not (type(cost) is int and cost >= 0 or cost == math.inf):  # the common cases
                 check_cost(cost, f"{which} cost of edge ({u!r}, {v!r})")
         first = merged.get((u, v))
-        merged[(u, v)] = EdgeChange(u, v, old if first is None else first.old, new)
+        if first is None:
+            merged[(u, v)] = ch if type(ch) is EdgeChange else EdgeChange(u, v, old, new)
+        else:
+            merged[(u, v)] = EdgeChange(u, v, first.old, new)
     changed = [ch for ch in merged.values() if ch.old != ch.new]
     cost_of = getattr(graph, "cost", None)
     if callable(cost_of):  # (a graph may well have a ``cost`` that is not this method)

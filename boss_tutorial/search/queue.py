@@ -74,8 +74,12 @@ class PriorityQueue:
             heapq.heappush(heap, entry)
 
     def remove(self, s) -> None:
-        """Remove ``s`` if it is queued (its heap entry becomes stale)."""
-        self.key_of.pop(s, None)
+        """Remove ``s`` if it is queued (its heap entry becomes stale, and is popped at
+        once when it is the top one: D* Lite and AD* remove the state they just looked at)."""
+        if self.key_of.pop(s, _ABSENT) is not _ABSENT:
+            heap = self._heap
+            if heap[0][-1] == s:
+                heapq.heappop(heap)
 
     def peek(self) -> tuple:
         """``(top_key(), top())`` with one look at the heap; ``((inf, inf), None)`` when

@@ -95,3 +95,59 @@ def test_costs_round_edges_up_and_heuristics_down():
 def test_plan_result_reads_well():
     r = PlanResult(status="solved", path=[1, 2], cost=2 * COST_SCALE, epsilon=1.0)
     assert r and r.cost_m == 2.0 and "2.0000 m" in repr(r)
+
+
+def test_priority_queue_at_the_top_against_a_model():
+    """Re-keying or removing the state at the top (D* Lite's lazy re-keying, AD*'s
+    expansion) takes the heap's fast paths; scalar keys (the mission planner's floats)
+    and tuple keys both keep the model's order, ties by state."""
+    for make_key in (lambda r: (r.randrange(20), r.randrange(3)), lambda r: r.random() * 9):
+        rng = random.Random(7)
+        q, model = PriorityQueue(), {}
+        for _ in range(4000):
+            op = rng.random()
+            top = q.peek()[1]
+            s = top if (top is not None and rng.random() < 0.6) else rng.randrange(30)
+            if op < 0.5:
+                key = make_key(rng)
+                q.push(s, key)
+                model[s] = key
+            elif op < 0.75:
+                q.remove(s)
+                model.pop(s, None)
+            elif model:
+                best = min(model.items(), key=lambda kv: (kv[1], kv[0]))
+                assert q.peek() == (best[1], best[0]) and q.top() == best[0]
+                assert q.pop() == best and model.pop(best[0]) == best[1]
+            assert len(q) == len(model) and dict(q.items()) == model
+        assert len(q._heap) >= len(model)
+
+
+def test_state_values_on_a_grid_and_on_named_states():
+    from boss_tutorial.search import ExplicitGraph
+    from boss_tutorial.search.tables import StateValues
+    from boss_tutorial.world import GridGraph
+
+    grid = GridGraph.from_strings(["...", ".#."])
+    g = StateValues.for_graph(grid, 0, 5)
+    assert isinstance(g.table, list) and len(g.table) == grid.num_states
+    assert g[3] == math.inf and g.get(3) is None and g.get(3, math.inf) == math.inf
+    g[3], g[0] = 7, 0
+    assert dict(g) == {0: 0, 3: 7} and len(g) == 2 and 3 in g and 1 not in g
+    assert g == {0: 0, 3: 7} and list(g.items()) == [(0, 0), (3, 7)]
+    del g[3]
+    assert 3 not in g and g[3] == math.inf
+    for bad in (-1, 6, 2.0, "a", True):  # -1 must not read the last cell
+        with pytest.raises(KeyError, match="not a state of the graph"):
+            g[bad]
+        with pytest.raises(KeyError):
+            g[bad] = 1
+        assert g.get(bad, "none") == "none" and bad not in g
+
+    named = StateValues.for_graph(ExplicitGraph([("A", "B", 1)]), "A", "B")
+    assert not isinstance(named.table, list)
+    named["B"] = 0
+    assert named["A"] == math.inf and dict(named) == {"B": 0} and "A" not in named
+    named.table["C"]  # the search reads unknown states: inf, and remembered
+    assert dict(named) == {"B": 0} and len(named) == 1
+    assert repr(named) == "StateValues({'B': 0})"

@@ -176,3 +176,74 @@ def test_ara_star_resumed_in_any_slices_matches_a_fresh_astar(spec, ends, eps, b
             check_answer(grid, planner, r, f"slice {i}", bound_ok=True)
     check_answer(grid, planner, planner.plan(), "converged")
     check_answer(grid, planner, planner.plan(), "plan twice")
+
+
+class AlwaysRekey(DStarLite):
+    """D* Lite as the paper writes it: the lazy re-keying test on every expansion."""
+
+    @property
+    def keys_exact(self):
+        return False
+
+
+BUDGETED = st.one_of(OPERATION, st.tuples(st.just("slice"), st.integers(1, 6), st.just(0)))
+
+
+def _state(planner):
+    return (dict(planner.g), dict(planner.rhs), dict(planner.OPEN.key_of), planner.k_m,
+            planner.start)
+
+
+@settings(max_examples=200, deadline=None, derandomize=True)
+@given(spec=grid_strategy(), ends=st.tuples(st.integers(0, 10**6), st.integers(0, 10**6)),
+       ops=st.lists(BUDGETED, max_size=14))
+def test_dstar_lite_skips_the_rekeying_test_only_where_it_cannot_fire(spec, ends, ops):
+    """While ``keys_exact`` holds, every key in U is its state's key now, and skipping the
+    test changes nothing: the same expansions, g, rhs and U as the paper's loop, in any
+    order of moves, edge changes, whole plans and budget slices."""
+    grid, twin = make_grid(spec), make_grid(spec)
+    free = [s for s in range(grid.num_states) if not grid.is_lethal(s)]
+    start, goal = free[ends[0] % len(free)], free[ends[1] % len(free)]
+    fast, paper = DStarLite(grid, start, goal), AlwaysRekey(twin, start, goal)
+    for i, (op, a, b) in enumerate([("plan", 0, 0)] + ops + [("plan", 0, 0)]):
+        where = f"step {i}: {op} {a} {b}"
+        if fast.keys_exact:
+            for s, k in fast.OPEN.key_of.items():
+                assert k == fast.calculate_key(s), (where, s, k)
+        if op in ("plan", "slice"):
+            budget = a if op == "slice" else None
+            r1, r2 = fast.plan(max_expansions=budget), paper.plan(max_expansions=budget)
+            assert (r1.status, r1.cost, r1.path, r1.expansions) == \
+                   (r2.status, r2.cost, r2.path, r2.expansions), where
+        elif op == "move":
+            cells = [s for s in range(grid.num_states) if not grid.is_lethal(s)]
+            fast.move_start(cells[a % len(cells)])
+            paper.move_start(cells[a % len(cells)])
+        else:
+            x, y = grid.xy(a % grid.num_states)
+            cells = [(x, y)] if op == "set" else [
+                (cx, cy) for cx in (x, x + 1) for cy in (y, y + 1)
+                if cx < grid.width and cy < grid.height]
+            keep = {grid.xy(fast.start), grid.xy(fast.goal)}
+            cells = [c for c in cells if c not in keep]
+            if cells:
+                fast.update_edges(grid.set_cells(cells, MULTIPLIERS[b]))
+                paper.update_edges(twin.set_cells(cells, MULTIPLIERS[b]))
+        assert _state(fast) == _state(paper), where
+
+
+def test_keys_exact_until_the_first_move_or_edge_change():
+    grid = make_grid((6, 6, 3))
+    planner = DStarLite(grid, 0, grid.num_states - 1)
+    planner.plan()
+    assert planner.keys_exact
+    planner.move_start(planner.next_step())
+    assert not planner.keys_exact  # a move: the keys in U were made for the old start
+    planner.catch_up_start()
+    stale = [s for s, k in planner.OPEN.key_of.items() if k != planner.calculate_key(s)]
+    assert stale and all(planner.OPEN.key_of[s] < planner.calculate_key(s) for s in stale)
+    other = DStarLite(grid, 0, grid.num_states - 1)
+    other.plan()
+    changes = grid.set_cells([grid.xy(other.extract_path()[0][2])], 5.0)
+    other.update_edges(changes)
+    assert not other.keys_exact  # edges changed: h_start is made again (a lattice's h moves)

@@ -161,6 +161,7 @@ class GridGraph:
         # successor functions of the other cells, found on first use (None: not yet)
         self._priced = [None] * self.num_states
         self._edge_costs = {}  # (m_a, m_b, move) -> edge_cost_between(m_a, m_b, move)
+        self._h_towards = {}   # goal -> heuristic_to(goal): the map's costs never change it
 
     # -- construction -----------------------------------------------------------------
     @classmethod
@@ -266,6 +267,14 @@ class GridGraph:
         if type(self).heuristic is not GridGraph.heuristic:
             # a subclass with a heuristic of its own (and no heuristic_to): use that one
             return lambda s: self.heuristic(s, goal)
+        h = self._h_towards.get(goal)
+        if h is None:  # (a few kept: D* Lite asks again after every edge change)
+            if len(self._h_towards) >= 4:
+                self._h_towards.pop(next(iter(self._h_towards)))
+            h = self._h_towards[goal] = self._octile_towards(goal)
+        return h
+
+    def _octile_towards(self, goal: int):
         gy, gx = divmod(goal, self.width)
         width, straight, extra = self.width, STRAIGHT_COST, DIAGONAL_COST - STRAIGHT_COST
         # |x - gx| of every column and |y - gy| of every row, looked up instead of computed

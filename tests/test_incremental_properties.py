@@ -242,8 +242,22 @@ def test_keys_exact_until_the_first_move_or_edge_change():
     planner.catch_up_start()
     stale = [s for s, k in planner.OPEN.key_of.items() if k != planner.calculate_key(s)]
     assert stale and all(planner.OPEN.key_of[s] < planner.calculate_key(s) for s in stale)
+    # Edges change, the robot stays: the grid's octile h does not read the map, so it
+    # keeps h_start and the keys stay exact ...
     other = DStarLite(grid, 0, grid.num_states - 1)
     other.plan()
-    changes = grid.set_cells([grid.xy(other.extract_path()[0][2])], 5.0)
-    other.update_edges(changes)
-    assert not other.keys_exact  # edges changed: h_start is made again (a lattice's h moves)
+    other.update_edges(grid.set_cells([grid.xy(other.extract_path()[0][2])], 5.0))
+    assert other.keys_exact
+    assert all(k == other.calculate_key(s) for s, k in other.OPEN.key_of.items())
+
+    # ... while a graph that makes its heuristic function anew (a lattice's h reads the
+    # map) turns the test back on
+    class Remade(GridGraph):
+        def heuristic_from(self, start):
+            return lambda s: self.heuristic(start, s)
+
+    remade = Remade(make_grid((6, 6, 3)).costmap.copy())
+    third = DStarLite(remade, 0, remade.num_states - 1)
+    third.plan()
+    third.update_edges(remade.set_cells([remade.xy(third.extract_path()[0][2])], 5.0))
+    assert not third.keys_exact

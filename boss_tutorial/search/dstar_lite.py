@@ -49,9 +49,9 @@ without a moving robot):
   changed: with g(s) and rhs(s) as they were, s already is where it belongs (in U exactly
   when inconsistent). A key equal to the one s has in U is not pushed again, and
   ``Key(s_start)`` is recomputed only when g or rhs of the start changed. Before the
-  robot's first move and the first edge change every key in U is exact (``k_m = 0``,
-  and every change of g or rhs re-keyed its state), so ``k_old < k_new`` cannot hold:
-  the first search skips that test and its ``Key(u)`` per expansion.
+  robot's first move every key in U is exact (``k_m = 0``, and every change of g or rhs
+  re-keyed its state), so ``k_old < k_new`` cannot hold: those searches skip that test
+  and its ``Key(u)`` per expansion (:attr:`DStarLite.keys_exact`).
 * The loop runs while ``rhs(s_start) > g(s_start)``, not ``!=``: the start may stay
   over-consistent, with ``g(s_start) = inf`` and a correct rhs. So this module reads the
   cost from ``rhs(s_start)`` and reports "no path" when ``rhs(s_start) = inf``, although the
@@ -113,8 +113,8 @@ class DStarLite:
     start, goal, s_last : state
         ``s_last`` is where the robot was when edge costs last changed.
     keys_exact : bool
-        True until the robot first moves or an edge changes: every key in U is then its
-        state's key now, and the search skips the lazy re-keying test.
+        True until the robot first moves (or an edge change alters the heuristic): every
+        key in U is then its state's key now, and the search skips the lazy re-keying test.
 
     Raises
     ------
@@ -187,10 +187,11 @@ class DStarLite:
     @property
     def keys_exact(self) -> bool:
         """Whether every key in U is its state's key now, so that the lazy re-keying test
-        cannot fire: true from Initialize() until the robot first moves (a move gives a
-        new ``h_start``) or edges change (:meth:`update_edges` makes ``h_start`` again),
-        while ``k_m = 0``. Every change of g or rhs re-keys its state (UpdateVertex), so
-        only h and k_m can make a key in U stale."""
+        cannot fire: true from Initialize() while ``k_m = 0`` and ``h_start`` is the
+        function the first keys were made with. A move gives a new ``h_start``; so does
+        an edge change on a graph whose heuristic reads the map (a lattice's), while a
+        grid hands back the same octile function. Every change of g or rhs re-keys its
+        state (UpdateVertex), so only h and k_m can make a key in U stale."""
         return self.k_m == 0 and self.h_start is self._h_initial
 
     def key(self, s) -> tuple:
@@ -257,9 +258,9 @@ class DStarLite:
             Whether the loop finished, and how many states it expanded.
         """
         self.catch_up_start()  # keys in U must be lower bounds for the current start
-        # Until the robot first moves (or an edge changes) every key in U is exact: each
-        # change of g or rhs re-keys the state. Then `k_old < Key(u)` cannot hold, and
-        # the test, a Key() computation per expansion, is skipped.
+        # Until the robot first moves every key in U is exact: each change of g or rhs
+        # re-keys the state. Then `k_old < Key(u)` cannot hold, and the test, a Key()
+        # computation per expansion, is skipped (see keys_exact).
         rekey = not self.keys_exact
         OPEN, goal = self.OPEN, self.goal
         g, rhs = self.g.table, self.rhs.table  # g(s) is g[s] (a flat list on a grid)

@@ -135,17 +135,19 @@ def check_edge_changes(graph, changes) -> list:
     n = getattr(graph, "num_states", None)
     dense = type(n) is int and getattr(graph, "has_state", None) is None
     for ch in changes:
-        if not isinstance(ch, tuple) or len(ch) != 4:
+        if type(ch) is not EdgeChange and not (isinstance(ch, tuple) and len(ch) == 4):
             raise ValueError(f"an edge change must be EdgeChange(u, v, old, new), got {ch!r}")
         u, v, old, new = ch
-        for end in (u, v):
-            # (the first test is has_state's answer for dense ids, without the call)
-            if not (dense and type(end) is int and 0 <= end < n) and not has_state(graph, end):
-                raise ValueError(f"edge change {tuple(ch)!r}: {end!r} is not a state of the "
-                                 f"graph")
-        for cost, which in ((old, "old"), (new, "new")):
-            if not (type(cost) is int and cost >= 0 or cost == math.inf):  # the common cases
-                check_cost(cost, f"{which} cost of edge ({u!r}, {v!r})")
+        # (the common cases first, written out: a grid's robot passes dozens per step)
+        if not (dense and type(u) is int and type(v) is int and 0 <= u < n and 0 <= v < n):
+            for end in (u, v):
+                if not has_state(graph, end):
+                    raise ValueError(f"edge change {tuple(ch)!r}: {end!r} is not a state of "
+                                     f"the graph")
+        if not (type(old) is int and old >= 0 or old == math.inf):
+            check_cost(old, f"old cost of edge ({u!r}, {v!r})")
+        if not (type(new) is int and new >= 0 or new == math.inf):
+            check_cost(new, f"new cost of edge ({u!r}, {v!r})")
         first = merged.get((u, v))
         if first is None:
             merged[(u, v)] = ch if type(ch) is EdgeChange else EdgeChange(u, v, old, new)

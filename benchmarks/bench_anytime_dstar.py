@@ -14,7 +14,9 @@ Targets (notebook 04, issue 4):
   that expands >= 3x fewer states than A* also faster (issue 15).
 
 The table gives, on every row, the wall time and expansions as ratios to A* from scratch
-on the same map and phase in the same run (time/A* < 1: faster than A*).
+on the same map and phase in the same run (time/A* < 1: faster than A*). Each time is the
+best of 3 fresh runs (a shared machine), except the anytime run 3 -> 1 and its repair,
+which continue one planner and are timed once.
 
 Usage::
 
@@ -28,6 +30,7 @@ import importlib
 import math
 import sys
 import time
+from functools import partial
 from pathlib import Path
 
 import numpy as np
@@ -59,10 +62,23 @@ def movingai_problem():
     return grid, grid.state(*p.start), grid.state(*p.goal), f"{name} (line {p.line})"
 
 
-def timed(fn):
-    t0 = time.perf_counter()
-    out = fn()
-    return out, time.perf_counter() - t0
+ROUNDS = 3  # each planner's time is the best of this many fresh runs (a shared machine)
+
+
+def timed(fn, rounds: int = ROUNDS):
+    """``(result, best wall seconds)`` of ``rounds`` calls of ``fn`` (each from scratch)."""
+    best = math.inf
+    for _ in range(rounds):
+        t0 = time.perf_counter()
+        out = fn()
+        best = min(best, time.perf_counter() - t0)
+    return out, best
+
+
+def repair(planner, changes):
+    """An incremental planner's side of a replan: the edges changed, plan again."""
+    planner.update_edges(changes)
+    return planner.plan()
 
 
 def block_across(grid, path, fraction=0.25, half_width=6):
@@ -104,20 +120,32 @@ def run_map(label, grid, start, goal, rows):
     rows.append((label, "initial", "AD* first solution, epsilon = 3", first.expansions,
                  t_first, first.cost, first.epsilon))
     planner = AnytimeDStar(grid, start, goal, epsilon=3.0, epsilon_step=0.5)
-    anytime, t_any = timed(planner.plan)
+    anytime, t_any = timed(planner.plan, rounds=1)  # (kept: it is repaired below)
     rows.append((label, "initial", "AD* anytime 3 -> 1 (total)", anytime.expansions, t_any,
                  anytime.cost, anytime.epsilon))
     DStarLite = dstar_lite_class()
-    dsl = None
     if DStarLite is not None:
-        dsl = DStarLite(grid, start, goal)
-        r, t = timed(dsl.plan)
+        r, t = timed(lambda: DStarLite(grid, start, goal).plan())
         rows.append((label, "initial", "D* Lite", r.expansions, t, r.cost, 1.0))
-    plain = AnytimeDStar(grid, start, goal, epsilon=1.0, significant_change=None)
-    plain.plan()
 
     # -- a block of cells across the path ----------------------------------------------
     cells = block_across(grid, anytime.path)
+    # The repairs at epsilon 1 (AD* and D* Lite), each the best of ROUNDS: every round plans
+    # afresh on the old map (not timed), blocks the cells, times the repair, frees them.
+    t_rp = t_dsl = math.inf
+    for _ in range(ROUNDS):
+        plain = AnytimeDStar(grid, start, goal, epsilon=1.0, significant_change=None)
+        plain.plan()
+        dsl = DStarLite(grid, start, goal) if DStarLite is not None else None
+        if dsl is not None:
+            dsl.plan()
+        changes = grid.block(cells)
+        rp, t = timed(partial(repair, plain, changes), rounds=1)
+        t_rp = min(t_rp, t)
+        if dsl is not None:
+            r_dsl, t = timed(partial(repair, dsl, changes), rounds=1)
+            t_dsl = min(t_dsl, t)
+        grid.free(cells)
     changes = grid.block(cells)
     a2, t_a2 = timed(lambda: astar(grid, start, goal))
     rows.append((label, "replan", f"A* (from scratch), {len(cells)} cells blocked",
@@ -131,26 +159,18 @@ def run_map(label, grid, start, goal, rows):
         n_rep = r
         return r
 
-    _, t_rep = timed(repair_first)
+    _, t_rep = timed(repair_first, rounds=1)
     first_rep = n_rep.iterations[0]
     rows.append((label, "replan", "AD* repair, first solution (epsilon = 3)",
                  first_rep.expansions, float("nan"), first_rep.cost, first_rep.bound))
     rows.append((label, "replan", "AD* repair, anytime 3 -> 1 (total)", n_rep.expansions,
                  t_rep, n_rep.cost, n_rep.epsilon))
 
-    def repair_plain():
-        plain.update_edges(changes)
-        return plain.plan()
-
-    rp, t_rp = timed(repair_plain)
     rows.append((label, "replan", "AD* repair at epsilon = 1", rp.expansions, t_rp, rp.cost,
                  1.0))
-    if dsl is not None:
-        def repair_dsl():
-            dsl.update_edges(changes)
-            return dsl.plan()
-        r, t = timed(repair_dsl)
-        rows.append((label, "replan", "D* Lite repair", r.expansions, t, r.cost, 1.0))
+    if DStarLite is not None:
+        rows.append((label, "replan", "D* Lite repair", r_dsl.expansions, t_dsl, r_dsl.cost,
+                     1.0))
     assert n_rep.cost == rp.cost == a2.cost, (n_rep.cost, rp.cost, a2.cost)
     grid.free(cells)  # leave the map as it was
     return dict(a=a, a_time=t_a, ad1=ad1, ad1_time=t_ad1, first=first, first_time=t_first,

@@ -18,6 +18,8 @@ from ..motion import onroad
 from ..motion.lattice import car_lattice, plan_parking, recovery_goals
 from ..motion.onroad import EgoState
 from ..motion.velocity import SpeedLimits
+from ..search.costs import COST_SCALE
+from .lattice_repair import KeptPlan
 from .localise import _wrap
 from .roadmap import round_corners
 
@@ -83,9 +85,9 @@ class MotionGlue:
     def _limits(self, cap: float) -> SpeedLimits:
         return SpeedLimits(v_max_mps=max(cap, 0.1))
 
-    def _motion(self, action: Action, s: float, tracks, costmap, failures):
+    def _motion(self, action: Action, s: float, tracks, costmap, failures, events=None):
         """Turn the action into a trajectory: (kind, status, reason, poses (n, 4), speeds,
-        result)."""
+        result). What motion did that a replay should show goes to ``events``."""
         goal = action.goal
         ego = self.ego
         if action.speed_cap <= 1e-9 and ego.v < 0.1:
@@ -96,10 +98,9 @@ class MotionGlue:
         if goal.kind == "u_turn" and self.committed is None and ego.v > 0.5:
             # a K-turn starts from a standstill: brake in the lane first
             return self._brake(s, tracks, costmap, failures)
-        if action.planner == "lattice":
-            return self._lattice_motion(action, s, costmap, failures)
-        if goal.kind == "u_turn":
-            return self._lattice_motion(action, s, costmap, failures)
+        if action.planner == "lattice" or goal.kind == "u_turn":
+            return self._lattice_motion(action, s, costmap, failures,
+                                        [] if events is None else events)
         self.committed = None
         lane_id = self.lane_id
         params = self.onroad_params
@@ -189,11 +190,25 @@ class MotionGlue:
         goals = recovery_goals(ego.pose, max(level, 1), ahead_m=15.0)
         return goals, ""
 
-    def _lattice_motion(self, action: Action, s: float, costmap, failures):
+    def _lattice_motion(self, action: Action, s: float, costmap, failures, events):
         key = (action.state, action.goal.description,
                action.recovery.attempt if action.recovery else 0)
         if self.committed is not None and self.committed[0] == key:
-            return "lattice", "OK", "following the lattice plan", None, None
+            kept = self.committed[3]
+            if kept is None:                  # a K-turn, or a plan of no move
+                return "lattice", "OK", "following the lattice plan", None, None
+            # the rest of the path against this cycle's world model; AD* repairs it
+            # if something now stands on it (sim.lattice_repair)
+            check = kept.follow(self._map_like(kept.graph), self.committed[2],
+                                self.ego.pose, max_expansions=self.p.lattice_expansions)
+            if check.status == "free":
+                return "lattice", "OK", "following the lattice plan", None, None
+            events.append(check.event())
+            if check.status == "repaired":
+                self.committed[1:3] = [kept.poses, 0]
+                return ("lattice", "OK", f"lattice plan repaired by AD*, "
+                        f"{check.result.cost / COST_SCALE:.1f} s", None, None)
+            # no repair within the budget: a fresh plan from here, as for a new goal
         goal, why = self._lattice_goal(action, s)
         if goal is None:
             self.committed = None
@@ -202,7 +217,7 @@ class MotionGlue:
                 math.dist(goal[:2], self.ego.pose[:2]) < 0.75 and \
                 abs(_wrap(goal[2] - self.ego.theta)) < 0.2:
             # already there (a spot right at the zone's entry): a plan of no move
-            self.committed = [key, np.array([[*self.ego.pose, 1.0]] * 2), 1]
+            self.committed = [key, np.array([[*self.ego.pose, 1.0]] * 2), 1, None]
             return "lattice", "OK", "at the zone goal already", None, None
         if isinstance(goal, tuple) and goal and goal[0] == "uturn":
             lane = self.lanes[self.lane_id]
@@ -218,7 +233,7 @@ class MotionGlue:
             poses = np.vstack([np.column_stack([lg.poses(), np.full(len(lg.poses()),
                                                                       lg.direction)])
                                for lg in u.legs])
-            self.committed = [key, poses, 0]
+            self.committed = [key, poses, 0, None]
             self.uturn_target = goal[1]
             return "uturn", "OK", u.reason, None, None
         goals = goal if isinstance(goal, list) else [goal]
@@ -234,7 +249,7 @@ class MotionGlue:
                 reasons.append(f"goal ({g[0]:.1f}, {g[1]:.1f}): {err}")
                 continue
             if plan.result.success and len(plan.poses) > 1:
-                self.committed = [key, plan.poses, 0]
+                self.committed = [key, plan.poses, 0, KeptPlan(plan)]
                 return ("lattice", "OK", f"lattice plan {plan.result.status}, "
                         f"{plan.cost_seconds:.1f} s, eps {plan.result.epsilon:g}", None, None)
             reasons.append(f"goal ({g[0]:.1f}, {g[1]:.1f}): {plan.result.status} "
@@ -271,7 +286,7 @@ class MotionGlue:
             self.route_s += step
             self.ego = EgoState(float(x), float(y), theta, kappa, max(float(v), 0.0))
             return np.column_stack([tr.x_m, tr.y_m, tr.theta_rad])
-        key, poses, i = self.committed
+        key, poses, i = self.committed[:3]
         v = max(min(speed_cap, 2.0), 0.5)
         seg = np.hypot(*np.diff(poses[:, :2], axis=0).T)
         budget = v * dt

@@ -24,6 +24,11 @@ The scripted cars start their scripts when Boss comes near (a trigger, logged by
 stack), so that the cars with precedence are at their stop lines before Boss, whatever
 Boss's pace.
 
+:func:`parking_lot_scenario` is a short run of its own in the Red Zone Center Lot (zone
+61): a car stands across the aisle Boss planned its way to the spot through, and Boss's
+world model learns of it only on the way (the committed lattice path is checked every
+cycle and repaired with Anytime D*: :mod:`boss_tutorial.sim.lattice_repair`).
+
 Examples
 --------
 >>> sc = final_event_scenario(short=True)
@@ -51,6 +56,15 @@ MISSION_FILE = "final_event_course_mission.mdf"
 SHORT_CHECKPOINTS = (76, 47, 1, 2, 20)
 #: Station (m) of the barrier's centre along lane 7.2 (Sabre Blvd), past checkpoint 2.
 BARRIER_STATION_M = 212.0
+#: :func:`parking_lot_scenario`: the spot's checkpoint (spot 61.10) and the one after it
+#: (spot 62.1, in the next lot: the route must leave zone 61 by an exit).
+LOT_CHECKPOINTS = (140, 101)
+#: The sensor range (m) :func:`parking_lot_scenario` is meant to be run with
+#: (``StackParams(sensor_range_m=LOT_SENSOR_RANGE_M)``): the parked car lies beyond it when
+#: Boss plans at the zone's entry.
+LOT_SENSOR_RANGE_M = 10.0
+#: The car parked across the aisle (footprint centre, heading, length, width).
+LOT_CAR = (-291.8, 305.0, 0.0, 4.8, 1.9)
 
 
 def _station(net, wid: str) -> float:
@@ -142,3 +156,42 @@ def final_event_scenario(short: bool = False, checkpoints=None) -> Scenario:
                     name=("Final Event, shortened mission" if short else
                           "Final Event mission"),
                     t_budget=240.0 if short else 900.0)
+
+
+def parking_lot_scenario(car: bool = True) -> Scenario:
+    """Boss parks in spot 61.10 of the Red Zone Center Lot; a car stands across its way
+    [edu].
+
+    Boss starts on lane 1.1 (45 m from its start, no other traffic), drives east and
+    enters zone 61 at perimeter point 61.0.7, where the lattice planner plans its way to
+    the approach of spot 61.10 (a left turn into the lot, north along the aisle, a left
+    turn to the spot: some 25 m). A car (:data:`LOT_CAR`, a static obstacle) stands
+    across that aisle, some 10 m from Boss's front when it plans. Run with
+    ``StackParams(sensor_range_m=LOT_SENSOR_RANGE_M)``, the world model learns of it only
+    on the way (the evidence grid's cells confirmed as Boss comes closer, or all of it at
+    once with perfect perception), after the plan was made: Boss must see it on its
+    committed path and drive round it. The mission (:data:`LOT_CHECKPOINTS`) goes on to
+    the next lot; the tests stop once Boss has parked.
+
+    Parameters
+    ----------
+    car : bool
+        With the car (default), or an empty lot.
+
+    Returns
+    -------
+    Scenario
+
+    Examples
+    --------
+    >>> sc = parking_lot_scenario()
+    >>> sc.mission.checkpoints, sc.start_lane, len(sc.obstacles), sc.lane_cars
+    ([140, 101], '1.1', 1, [])
+    """
+    if not isinstance(car, (bool, np.bool_)):
+        raise TypeError(f"car must be True or False, got {car!r}")
+    sc = final_event_scenario(checkpoints=list(LOT_CHECKPOINTS))
+    return replace(sc, start_lane="1.1", start_station=45.0, lane_cars=[],
+                   obstacles=[Box(*LOT_CAR)] if car else [],
+                   name="Red Zone Center Lot" + (", a car across the aisle" if car else ""),
+                   t_budget=60.0)

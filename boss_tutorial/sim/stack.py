@@ -221,7 +221,8 @@ class Stack(RoadLocalisation, WorldGlue, ZoneGlue, MotionGlue):
         self.reported: set = set()
         self.pending_events: list = []
         self.passed_stop: set = set()
-        self.committed = None          # (key, poses (n, 4), index) of a lattice manoeuvre
+        self.committed = None          # [key, poses (n, 4), index, KeptPlan or None] of a
+                                       # lattice manoeuvre (sim.lattice_repair)
         self.done = False
         self.reason = ""
         self._settled = True
@@ -527,7 +528,8 @@ class Stack(RoadLocalisation, WorldGlue, ZoneGlue, MotionGlue):
         events += pending
         self.pending_events = []
         # motion
-        kind, status, why, _, result = self._motion(action, s, tracks, costmap, failures)
+        kind, status, why, _, result = self._motion(action, s, tracks, costmap, failures,
+                                                    events)
         if status == "BLOCKED" and (not self.log or self.log[-1].status != "BLOCKED"):
             failures.append(("motion", f"{kind} planner BLOCKED: {why}"))
         self.status = status

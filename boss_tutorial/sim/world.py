@@ -121,20 +121,32 @@ class WorldGlue:
         return (int(math.floor((cx - half) / r)), int(math.floor((cy - half) / r)),
                 int(round(2 * half / r)))
 
-    def _costmap_window(self, visible) -> CostMap:
+    def _costmap_window(self, visible, cells=None) -> CostMap:
         """The local cost map the planners get: the road and the static obstacles (those
         visible with perfect perception, the evidence grid's confirmed cells with the
-        tracker), in a window about Boss."""
-        ix0, iy0, n = self._window_cells()
-        cm = self.roadmap.window(ix0, iy0, n, n)
+        tracker), in a window about Boss, or over ``cells = (ix0, iy0, width, height)``
+        of the global cell lattice."""
+        if cells is None:
+            ix0, iy0, n = self._window_cells()
+            cells = (ix0, iy0, n, n)
+        ix0, iy0, w, h = cells
+        cm = self.roadmap.window(ix0, iy0, w, h)
         cost = cm.cost
         if self.p.perception == "perfect":
             for i in visible:
                 cost[rasterize(self.sc.obstacles[i], cost.shape, cm.resolution,
                                cm.origin)] = np.inf
         else:
-            cost[self.evidence.confirmed_window(ix0, iy0, n, n)] = np.inf
+            cost[self.evidence.confirmed_window(ix0, iy0, w, h)] = np.inf
         return cm
+
+    def _map_like(self, graph) -> CostMap:
+        """This cycle's world-model map over a lattice graph's extent (the window of the
+        cycle that planned it: every window is a slice of one global cell lattice, so
+        the cells are the same and :meth:`LatticeGraph.update_map` accepts it)."""
+        r = self.roadmap.resolution
+        ix0, iy0 = (int(round(v / r)) for v in graph.origin)
+        return self._costmap_window(self._visible(), (ix0, iy0, graph.width, graph.height))
 
     def _lanes_blocked_by(self, i: int) -> list:
         """``(lane, s0, s1, free)`` for every lane obstacle ``i`` leaves less than a car

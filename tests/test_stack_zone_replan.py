@@ -23,7 +23,7 @@ from boss_tutorial.sim.final_event import LOT_CAR, LOT_SENSOR_RANGE_M, parking_l
 from boss_tutorial.sim.lattice_repair import KeptPlan
 from boss_tutorial.sim.stack import Stack, StackParams
 from boss_tutorial.world.costmap import CostMap
-from boss_tutorial.world.inflation import Footprint
+from boss_tutorial.world.inflation import Box, Footprint
 from oracles import box, ego_box, inside, samples
 
 T_LIMIT = 60.0
@@ -247,3 +247,25 @@ def test_an_obstacle_behind_boss_on_the_path_driven_is_not_a_block():
     cost[5:8, 3] = np.inf                  # where Boss started
     check = kept.follow(CostMap(cost), row, tuple(kept.poses[row, :3]), max_expansions=100)
     assert check.status == "free" and check.changes > 0
+
+
+def test_without_a_repair_or_a_fresh_plan_boss_stops_and_reports_blocked():
+    """A car parks on the spot's approach itself while Boss drives there: no repair (the
+    goal is taken), no fresh plan (the goal is in collision): Boss stands, BLOCKED, and
+    error recovery takes over, as for any lattice plan that fails."""
+    stack = Stack(parking_lot_scenario(car=False), StackParams(perception="perfect"))
+    while stack.time < 13.0:
+        stack.step()
+    assert stack.executive.state.value == "ZONE.NAVIGATE" and stack.committed[3] is not None
+    x, y, th = stack.committed[1][-1, :3]               # the goal: the spot's approach
+    s = 5.1 / 2 - 1.0
+    stack.sc.obstacles.append(Box(x + s * math.cos(th), y + s * math.sin(th), th, 5.0, 2.2))
+    stack.obstacle_polys.append(stack.sc.obstacles[-1].polygon().vertices)
+    rec = stack.step()
+    blocked = [e for e in rec.events if e.startswith("lattice path blocked")]
+    assert len(blocked) == 1 and "no AD* repair" in blocked[0] and "a fresh plan" in blocked[0]
+    assert rec.status == "BLOCKED" and rec.motion_reason == "lattice planner found no path"
+    assert any("lattice planner" in why for _, why in rec.failures)
+    assert stack.ego.v == 0.0 and stack.committed is None
+    nxt = stack.step()
+    assert nxt.state == "ERROR_RECOVERY"

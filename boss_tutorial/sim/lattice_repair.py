@@ -11,13 +11,14 @@ among the dense poses Boss follows. Each cycle, :meth:`KeptPlan.follow`
 
 1. gives the graph the world model's map of its own extent
    (:meth:`~boss_tutorial.motion.lattice.LatticeGraph.update_map`: same cells, same
-   frame) and AD* the edges that changed (``update_edges``); a map that did not change
-   costs one array comparison and nothing else;
+   frame) and keeps the edges that changed for AD*; a map that did not change costs one
+   array comparison and nothing else;
 2. reads the cost of every edge of the path still ahead from the graph: infinite where
    the primitive's swept footprint meets an obstacle cell (the graph's own collision
    check; nothing else is checked here);
 3. if one is infinite: moves AD*'s start to Boss's pose snapped to the lattice
-   (``move_start``) and lets AD* repair (``plan``) within the expansion budget.
+   (``move_start``), gives AD* the changed edges (``update_edges``) and lets it repair
+   (``plan``) within the expansion budget, at the epsilon it had reached.
 
 Examples
 --------
@@ -70,7 +71,8 @@ class Check:
         and AD* repaired it (:attr:`KeptPlan.poses` is the new path); it was blocked and
         AD* found no path within the budget (the caller plans afresh or stops).
     changes : int
-        Edge changes given to AD* this cycle.
+        Edge changes this cycle's map update found (a free path) or that AD* was given
+        for the repair (every change since the last one).
     blocked_at : (float, float) or None
         Where the first blocked edge of the path starts (world metres).
     ahead_m : float or None
@@ -78,7 +80,8 @@ class Check:
     result : PlanResult or None
         AD*'s repair (None unless blocked).
     wall_s : float
-        Seconds spent in the repair (``move_start`` and ``plan``).
+        Wall-clock seconds of the cycle's :meth:`KeptPlan.follow` (the map update, AD*'s
+        edge updates, the check and the repair).
     """
 
     status: str
@@ -96,8 +99,8 @@ class Check:
         if self.status == "repaired":
             return (head + f"AD* repaired it in {self.result.expansions} expansions "
                            f"({self.changes} edge changes)")
-        return head + f"no AD* repair ({self.result.status if self.result else 'start'}" \
-                      f"): a fresh plan"
+        why = "start off the map or in collision" if self.result is None else self.result.status
+        return head + f"no AD* repair ({why}): a fresh plan"
 
 
 class KeptPlan:
@@ -121,6 +124,10 @@ class KeptPlan:
         ``ends[k]``: the row of :attr:`poses` where edge ``k`` of the path ends.
     repairs : list of Check
         Every cycle that found the path blocked, in order (for replays and tests).
+    pending : list of EdgeChange
+        Changes of the graph AD* has not been told of yet: while the path is free the
+        graph follows the map each cycle but AD* is left alone (it reads the graph only
+        when it plans); a repair gives it all of them at once.
 
     Raises
     ------
@@ -141,6 +148,7 @@ class KeptPlan:
         # which starts at the initial epsilon.
         self.planner.significant_change = None
         self.repairs: list = []
+        self.pending: list = []       # edge changes AD* has not been given yet
         self._adopt(list(plan.result.path), plan.poses)
 
     def _adopt(self, path, poses=None) -> None:
@@ -186,27 +194,30 @@ class KeptPlan:
         TypeError, ValueError
             For a map that does not match the graph's (nothing changes then).
         """
+        t0 = time.perf_counter()
         graph = self.graph
         changes = []
         if not np.array_equal(costmap.cost, graph.costmap.cost):
             changes = graph.update_map(costmap, obstacles=costmap)
-            self.planner.update_edges(changes)
+            self.pending += changes
         k = self.first_blocked(row) if changes else None
         if k is None:
-            return Check("free", len(changes))
+            return Check("free", len(changes), wall_s=time.perf_counter() - t0)
         x, y, _ = graph.pose(self.path[k])
         start_row = self.ends[k - 1] if k > 0 else 0
         seg = np.hypot(*np.diff(self.poses[:, :2], axis=0).T)
-        ahead = float(seg[min(row, start_row):max(row, start_row)].sum())
-        check = Check("failed", len(changes), (round(x, 2), round(y, 2)), ahead)
+        ahead = float(seg[row:start_row].sum()) if start_row > row else 0.0
+        check = Check("failed", len(self.pending), (round(x, 2), round(y, 2)), ahead)
         self.repairs.append(check)
-        t0 = time.perf_counter()
         direction = FORWARD if self.poses[row, 3] > 0 else REVERSE
         try:
+            # the start first: AD*'s edge updates key the states with h from the start
             self.planner.move_start(graph.snap(*pose, direction))
         except ValueError:         # Boss's snapped pose is off the map or in collision
             check.wall_s = time.perf_counter() - t0
             return check
+        self.planner.update_edges(self.pending)
+        self.pending = []
         check.result = self.planner.plan(max_expansions=max_expansions)
         check.wall_s = time.perf_counter() - t0
         path = check.result.path

@@ -48,8 +48,10 @@ slides list "road blockages - clearly impassable zones" among perception's outpu
 recovery's blockage report at its U-turn level is wired too); a U-turn the route asks for
 is a K-turn (:func:`~boss_tutorial.motion.onroad.plan_uturn`) from a standstill (Boss
 brakes in its lane first) followed at the executive's cap, after which localisation puts
-Boss in the opposite lane; the lattice planner plans once per recovery goal and its
-path is then followed (Boss kept AD* running and replanning).
+Boss in the opposite lane; the lattice planner plans once per zone or recovery goal,
+and the rest of its path is checked against the world model every cycle and repaired
+with the same AD* search when something stands on it (:mod:`.lattice_repair`; Boss kept
+AD* running and replanning at its own rate, this loop repairs only a blocked path).
 
 Examples
 --------

@@ -48,8 +48,10 @@ slides list "road blockages - clearly impassable zones" among perception's outpu
 recovery's blockage report at its U-turn level is wired too); a U-turn the route asks for
 is a K-turn (:func:`~boss_tutorial.motion.onroad.plan_uturn`) from a standstill (Boss
 brakes in its lane first) followed at the executive's cap, after which localisation puts
-Boss in the opposite lane; the lattice planner plans once per recovery goal and its
-path is then followed (Boss kept AD* running and replanning).
+Boss in the opposite lane; the lattice planner plans once per zone or recovery goal,
+and the rest of its path is checked against the world model every cycle and repaired
+with the same AD* search when something stands on it (:mod:`.lattice_repair`; Boss kept
+AD* running and replanning at its own rate, this loop repairs only a blocked path).
 
 Examples
 --------
@@ -221,7 +223,8 @@ class Stack(RoadLocalisation, WorldGlue, ZoneGlue, MotionGlue):
         self.reported: set = set()
         self.pending_events: list = []
         self.passed_stop: set = set()
-        self.committed = None          # (key, poses (n, 4), index) of a lattice manoeuvre
+        self.committed = None          # [key, poses (n, 4), index, KeptPlan or None] of a
+                                       # lattice manoeuvre (sim.lattice_repair)
         self.done = False
         self.reason = ""
         self._settled = True
@@ -527,7 +530,8 @@ class Stack(RoadLocalisation, WorldGlue, ZoneGlue, MotionGlue):
         events += pending
         self.pending_events = []
         # motion
-        kind, status, why, _, result = self._motion(action, s, tracks, costmap, failures)
+        kind, status, why, _, result = self._motion(action, s, tracks, costmap, failures,
+                                                    events)
         if status == "BLOCKED" and (not self.log or self.log[-1].status != "BLOCKED"):
             failures.append(("motion", f"{kind} planner BLOCKED: {why}"))
         self.status = status

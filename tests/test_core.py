@@ -11,27 +11,37 @@ from boss_tutorial.search import (
 from boss_tutorial.search.costs import to_metres
 
 
-def test_priority_queue_against_a_sorted_model():
-    rng = random.Random(3)
+def _queue_against_a_model(rng, make_key, steps: int, at_top: float) -> None:
+    """Random pushes, removes and pops against a dictionary sorted by (key, state); with
+    probability ``at_top`` the state is the one at the top (re-keyed or removed there:
+    D* Lite's lazy re-keying and AD*'s expansion take the heap's fast paths)."""
     q, model = PriorityQueue(), {}
-    for _ in range(3000):
+    for _ in range(steps):
         op = rng.random()
-        s = rng.randrange(40)
+        top = q.peek()[1]
+        s = top if (top is not None and rng.random() < at_top) else rng.randrange(40)
         if op < 0.5:
-            key = (rng.randrange(50), rng.randrange(5))
+            key = make_key(rng)
             q.push(s, key)
             model[s] = key
-        elif op < 0.7:
+        elif op < 0.72:
             q.remove(s)
             model.pop(s, None)
         elif model:
             best = min(model.items(), key=lambda kv: (kv[1], kv[0]))
-            assert q.top_key() == best[1]
-            s2, k2 = q.pop()
-            assert k2 == best[1] and model.pop(s2) == k2
+            assert q.top_key() == best[1] and q.peek() == (best[1], best[0])
+            assert q.top() == best[0] and q.pop() == best and model.pop(best[0]) == best[1]
         assert len(q) == len(model) and all((t in q) == (t in model) for t in range(40))
     assert [k for _, k in q.items()] == sorted(model.values())
-    assert dict(q.items()) == model
+    assert dict(q.items()) == model and len(q._heap) >= len(model)
+
+
+@pytest.mark.parametrize("at_top", [0.0, 0.6])
+@pytest.mark.parametrize("make_key", [lambda r: (r.randrange(50), r.randrange(5)),
+                                      lambda r: r.random() * 9],  # the mission planner's
+                         ids=["tuple keys", "float keys"])
+def test_priority_queue_against_a_sorted_model(make_key, at_top):
+    _queue_against_a_model(random.Random(3), make_key, 3000, at_top)
 
 
 def test_priority_queue_rebuild_and_empty():
@@ -95,32 +105,6 @@ def test_costs_round_edges_up_and_heuristics_down():
 def test_plan_result_reads_well():
     r = PlanResult(status="solved", path=[1, 2], cost=2 * COST_SCALE, epsilon=1.0)
     assert r and r.cost_m == 2.0 and "2.0000 m" in repr(r)
-
-
-def test_priority_queue_at_the_top_against_a_model():
-    """Re-keying or removing the state at the top (D* Lite's lazy re-keying, AD*'s
-    expansion) takes the heap's fast paths; scalar keys (the mission planner's floats)
-    and tuple keys both keep the model's order, ties by state."""
-    for make_key in (lambda r: (r.randrange(20), r.randrange(3)), lambda r: r.random() * 9):
-        rng = random.Random(7)
-        q, model = PriorityQueue(), {}
-        for _ in range(4000):
-            op = rng.random()
-            top = q.peek()[1]
-            s = top if (top is not None and rng.random() < 0.6) else rng.randrange(30)
-            if op < 0.5:
-                key = make_key(rng)
-                q.push(s, key)
-                model[s] = key
-            elif op < 0.75:
-                q.remove(s)
-                model.pop(s, None)
-            elif model:
-                best = min(model.items(), key=lambda kv: (kv[1], kv[0]))
-                assert q.peek() == (best[1], best[0]) and q.top() == best[0]
-                assert q.pop() == best and model.pop(best[0]) == best[1]
-            assert len(q) == len(model) and dict(q.items()) == model
-        assert len(q._heap) >= len(model)
 
 
 def test_state_values_on_a_grid_and_on_named_states():

@@ -368,14 +368,9 @@ class AnytimeDStar:
                     trace.record("incons_remove", s)
 
     def _min_successor_rhs(self, s):
-        """``min over s' in Succ(s) of c(s, s') + g(s')``: UpdateState's rhs."""
-        g = self.g.table
-        best = INF
-        for s2, c in self.graph.successors(s):
-            v = c + g[s2]
-            if v < best:
-                best = v
-        return best
+        """``min over s' in Succ(s) of c(s, s') + g(s')``, the rhs the pseudo-code
+        recomputes (the minimum :func:`~.greedy.best_successor` finds)."""
+        return best_successor(self.graph, self.g.table, s)[1]
 
     def compute_or_improve_path(self, max_expansions=None, deadline=None) -> tuple:
         """ComputeOrImprovePath(): expand states until s_start's value is eps-good.

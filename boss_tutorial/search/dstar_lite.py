@@ -218,13 +218,9 @@ class DStarLite:
 
     # The under-consistent branch and edge increases need rhs(s) = min_s' c(s, s') + g(s').
     def _min_successor_rhs(self, s):
-        g = self.g.table
-        best = INF
-        for s2, c in self.graph.successors(s):
-            v = c + g[s2]
-            if v < best:
-                best = v
-        return best
+        """``min over s' in Succ(s) of c(s, s') + g(s')``, the rhs the pseudo-code
+        recomputes (the minimum :func:`~.greedy.best_successor` finds)."""
+        return best_successor(self.graph, self.g.table, s)[1]
 
     def _set_rhs(self, s, value) -> None:
         self.rhs.table[s] = value

@@ -29,7 +29,7 @@ from boss_tutorial.motion.lattice import (
     solve_turn,
     start_enclosed,
 )
-from boss_tutorial.search import AnytimeDStar, astar
+from boss_tutorial.search import AnytimeDStar, EdgeChange, astar
 from boss_tutorial.search.costs import COST_SCALE, edge_cost
 from boss_tutorial.world.costmap import CostMap
 from boss_tutorial.world.inflation import Box, Footprint, inflate, obstacle_map
@@ -353,6 +353,13 @@ def test_bad_input_gives_clear_errors(small_lattice):
     with pytest.raises(ValueError, match="must have the shape"):
         graph.update_map(CostMap(np.ones((3, 3))))
     assert graph.costmap is before and graph.successors(s)
+    # an edge change naming an id that is no state of the lattice (an AD* repair's input)
+    plan = plan_parking(cm, (1.5, 2.5, 0.0), (3.5, 2.5, 0.0), lattice=small_lattice)
+    g_before = dict(plan.planner.g)
+    for bad in (len(plan.graph.coords), -1, (1, 2)):
+        with pytest.raises(ValueError, match="is not a state of the graph"):
+            plan.planner.update_edges([EdgeChange(plan.start, bad, 1, 2)])
+    assert dict(plan.planner.g) == g_before and graph.has_state(s) and not graph.has_state(-1)
     with pytest.raises(ValueError, match=r"resolution must be a number in \[0.25, 2\] m"):
         car_lattice(-1.0)
     with pytest.raises(ValueError, match="level must be an integer >= 1"):

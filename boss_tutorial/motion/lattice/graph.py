@@ -304,11 +304,24 @@ class LatticeGraph:
         return bool(self._lethal[base + self._pose_flat[ith]].any()
                     or self._mult[base] == INF)
 
+    def has_state(self, s) -> bool:
+        """Whether ``s`` is a state id of this graph at all (in collision or not): what
+        ``AnytimeDStar.update_edges`` checks of every changed edge's ends.
+
+        Examples
+        --------
+        >>> from boss_tutorial.motion.lattice import car_lattice
+        >>> graph = LatticeGraph(car_lattice(1.0), CostMap(np.ones((4, 5))))
+        >>> graph.has_state(0), graph.has_state(len(graph.coords)), graph.has_state(-1)
+        (True, False, False)
+        """
+        return (not isinstance(s, bool) and isinstance(s, (int, np.integer))
+                and 0 <= s < len(self.coords))
+
     def validate_state(self, s, role: str = "state") -> None:
         """Raise ``ValueError`` naming ``role`` unless ``s`` is a state id whose vehicle
         pose is collision-free."""
-        if isinstance(s, bool) or not isinstance(s, (int, np.integer)) \
-                or not 0 <= s < len(self.coords):
+        if not self.has_state(s):
             raise ValueError(f"{role} {s!r} is not a state id of this lattice graph "
                              f"(make one with graph.state(...) or graph.snap(...))")
         if self.collides(s):

@@ -10,6 +10,7 @@ from boss_tutorial.behavior.recovery import (
     INTERSECTION_LEVELS,
     LEVEL_TABLES,
     ROAD_LEVELS,
+    UTURN_LEVELS,
     ZONE_LEVELS,
     ErrorRecovery,
     ProgressMonitor,
@@ -35,7 +36,11 @@ def test_levels_match_the_spec_table():
     assert [lv.level for lv in ROAD_LEVELS if lv.report_blockage] == [6]      # U-turn
     assert ROAD_LEVELS[6].allow_dangerous and ROAD_LEVELS[4].planner == "lattice"
     assert INTERSECTION_LEVELS[2].planner == "lattice"                         # as a zone
-    assert set(LEVEL_TABLES) == {"ROAD", "INTERSECTION", "ZONE"}
+    assert set(LEVEL_TABLES) == {"ROAD", "INTERSECTION", "ZONE", "U_TURN"}
+    # a U-turn the K-turn cannot do: lattice goals only, DANGEROUS cells at the last level
+    assert [lv.planner for lv in UTURN_LEVELS] == ["lattice"] * 3
+    assert [lv.allow_dangerous for lv in UTURN_LEVELS] == [False, False, True]
+    assert not any(lv.report_blockage for lv in UTURN_LEVELS)
 
 
 def test_goal_stations_are_relative_to_the_stuck_point():

@@ -46,6 +46,7 @@ from .recovery import (
     INTERSECTION_LEVELS,
     LEVEL_TABLES,
     ROAD_LEVELS,
+    UTURN_LEVELS,
     ZONE_LEVELS,
     ErrorRecovery,
     ProgressMonitor,
@@ -61,7 +62,7 @@ __all__ = [
     "LaneChangeParams", "MergeCheck", "TrackInLane", "merge_feasible",
     "IntersectionPrecedence", "IntersectionTrack", "OccupancySnapshot",
     "PrecedenceDecision", "PrecedenceParams", "StopLineOccupancy", "may_proceed",
-    "INTERSECTION_LEVELS", "LEVEL_TABLES", "ROAD_LEVELS", "ZONE_LEVELS", "ErrorRecovery",
-    "ProgressMonitor", "RecoveryAction", "RecoveryLevel",
+    "INTERSECTION_LEVELS", "LEVEL_TABLES", "ROAD_LEVELS", "UTURN_LEVELS", "ZONE_LEVELS",
+    "ErrorRecovery", "ProgressMonitor", "RecoveryAction", "RecoveryLevel",
     "ConflictTrack", "time_to_clear", "yield_gap_ok",
 ]

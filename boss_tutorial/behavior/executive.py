@@ -75,10 +75,14 @@ RESUME = {S.LANE_KEEP: S.LANE_KEEP, S.DISTANCE_KEEP: S.LANE_KEEP,
           S.LANE_CHANGE: S.LANE_KEEP, S.PASS: S.LANE_KEEP, S.APPROACH: S.APPROACH,
           S.PROCEED: S.PROCEED, S.ZONE_NAVIGATE: S.ZONE_NAVIGATE, S.PARK: S.PARK,
           S.UNPARK: S.UNPARK, S.ZONE_EXIT: S.ZONE_EXIT, S.U_TURN: S.U_TURN}
-#: The recovery ladder each state uses (U-turns are driven as a temporary zone).
+#: The recovery ladder each state uses (a U-turn has its own: turned-round goals for the
+#: lattice planner in a temporary zone, when the K-turn cannot be done).
 RECOVERY_CONTEXT = {**{s: "ROAD" for s in _ROAD}, S.APPROACH: "INTERSECTION",
                     S.PROCEED: "INTERSECTION", S.ZONE_NAVIGATE: "ZONE", S.PARK: "ZONE",
-                    S.UNPARK: "ZONE", S.ZONE_EXIT: "ZONE", S.U_TURN: "ZONE"}
+                    S.UNPARK: "ZONE", S.ZONE_EXIT: "ZONE", S.U_TURN: "U_TURN"}
+#: Contexts whose manoeuvres drive back and forth: no progress along the route is not
+#: being stuck there (the motion planner's BLOCKED is what escalates).
+_BACK_AND_FORTH = ("ZONE", "U_TURN")
 
 #: Every transition the executive may take (design choices §7.1) [edu]. Staying is always allowed.
 TRANSITIONS = {
@@ -616,7 +620,15 @@ class BehavioralExecutive:
         if obs.u_turn and self.recovery.context == "ROAD":
             self.recovery.reset()
             return self._go(S.U_TURN, obs, "re-routed by the mission planner: U-turn")
-        if self.recovery.progress(obs.route_s):
+        if self.recovery.context == "U_TURN":
+            # Every goal of this ladder leaves Boss turned round, so reaching one ends the
+            # U-turn; until then the route station means nothing (a multi-point turn goes
+            # back and forth), so neither progress nor its lack counts.
+            if obs.goal_reached:
+                self.recovery.reset()
+                return self._go(S.LANE_KEEP, obs, "U-turn done by the lattice planner")
+            stuck = False
+        elif self.recovery.progress(obs.route_s):
             self.recovery.reset()
             return self._go(self.resume_state, obs, "recovered: progress made")
         if obs.goal_reached:
@@ -645,7 +657,7 @@ class BehavioralExecutive:
         if following:  # time spent waiting is not counted against progress afterwards
             self.monitor.reset(obs.time, obs.route_s)
         if obs.planner_status == "BLOCKED" or (stuck and not following
-                                               and RECOVERY_CONTEXT[st] != "ZONE"):
+                                               and RECOVERY_CONTEXT[st] not in _BACK_AND_FORTH):
             why = "planner BLOCKED" if obs.planner_status == "BLOCKED" else "no progress"
             self.resume_state = RESUME[st]
             self.recovery.failed(obs.time, obs.route_s, RECOVERY_CONTEXT[st], obs.edge)

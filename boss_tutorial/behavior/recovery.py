@@ -98,8 +98,20 @@ ZONE_LEVELS = (
                   allow_dangerous=True),
 )
 
+#: Design choices §7.5, a U-turn the K-turn cannot do [edu]: the lattice planner in a
+#: temporary zone over both lanes, to goals that leave Boss turned round (poses in the
+#: opposite lane, facing its way; ``sim.drive.TURN_STATIONS`` says where).
+UTURN_LEVELS = (
+    RecoveryLevel(1, "turn nearby", "lattice", "turned round in the opposite lane, abeam "
+                  "or 5 m on or back"),
+    RecoveryLevel(2, "turn farther", "lattice", "turned round in the opposite lane, 10 "
+                  "to 15 m on or back"),
+    RecoveryLevel(3, "relaxed", "lattice", "levels 1-2 again with DANGEROUS cells "
+                  "traversable", allow_dangerous=True),
+)
+
 LEVEL_TABLES = {"ROAD": ROAD_LEVELS, "INTERSECTION": INTERSECTION_LEVELS,
-                "ZONE": ZONE_LEVELS}
+                "ZONE": ZONE_LEVELS, "U_TURN": UTURN_LEVELS}
 
 
 @dataclass(frozen=True)
@@ -109,7 +121,7 @@ class RecoveryAction:
     Attributes
     ----------
     context : str
-        ``"ROAD"``, ``"INTERSECTION"`` or ``"ZONE"``.
+        ``"ROAD"``, ``"INTERSECTION"``, ``"ZONE"`` or ``"U_TURN"``.
     level : int
         The rung of the ladder, 1..len(table).
     cycle : int
@@ -241,8 +253,8 @@ class ErrorRecovery:
         route_s : float
             Boss's station along the route (m).
         context : str
-            ``"ROAD"``, ``"INTERSECTION"`` or ``"ZONE"``; a change of context starts a
-            new episode.
+            ``"ROAD"``, ``"INTERSECTION"``, ``"ZONE"`` or ``"U_TURN"``; a change of
+            context starts a new episode.
         edge : hashable, optional
             The road-network edge Boss is on, for the blockage report.
 

@@ -78,6 +78,13 @@ def _stretch(lane, s0: float, s1: float):
     return Lane(np.array(pts), lane_id=lane.lane_id)
 
 
+#: Where the U_TURN recovery levels put their turned-round goals: stations along the
+#: opposite lane from the point abeam of Boss (m; positive: on in that lane's direction,
+#: where Boss drives once turned round), in order of preference [edu]. Level 3 (DANGEROUS
+#: cells traversable) tries both rows.
+TURN_STATIONS = {1: (0.0, 5.0, -5.0), 2: (10.0, -10.0, 15.0, -15.0)}
+
+
 class MotionGlue:
     """Motion and vehicle (a part of the stack; see the module)."""
 
@@ -169,19 +176,44 @@ class MotionGlue:
         status = "SLOW" if res.status == "BLOCKED" else res.status
         return "on_road", status, "braking before the K-turn: " + res.reason, None, res
 
+    def _opposite_lane(self):
+        """The first lane of Boss's segment that runs the other way (or None)."""
+        opp = [lid for lid in self._segment_lanes(self.lane_id)
+               if not self._same_direction(lid, self.lane_id)]
+        return opp[0] if opp else None
+
+    def _turned_round_goals(self, lane_id: str, level: int) -> list:
+        """Goals that leave Boss turned round [edu]: poses on the centre-line of the
+        opposite lane ``lane_id``, facing along it, at the stations of
+        :data:`TURN_STATIONS` for U_TURN recovery ``level`` about the point abeam of Boss.
+
+        The lattice planner, with its reverse primitives, finds the multi-point turn to
+        one of them where the K-turn's fixed geometry (:func:`~boss_tutorial.motion.onroad.plan_uturn`)
+        found none: Boss treated a U-turn as a manoeuvre in a temporary zone planned on
+        its lattice (Likhachev & Ferguson 2009). Goals off the lane's ends are left out.
+        """
+        lane = self.lanes[lane_id]
+        s0, _ = lane.project(self.ego.x, self.ego.y)
+        rows = TURN_STATIONS.get(level) or TURN_STATIONS[1] + TURN_STATIONS[2]
+        return [tuple(float(v) for v in lane.pose_at(s0 + ds)) for ds in rows
+                if 0.0 <= s0 + ds <= lane.length]
+
     def _lattice_goal(self, action: Action, s: float):
-        """A goal for a lattice action (a pose, a list of poses or ``("uturn", lane)``), and
-        why there is none."""
+        """A goal for a lattice action (a pose, a list of poses, ``("uturn", lane)`` for
+        a K-turn or ``("turn", lane, poses)`` for turned-round lattice goals), and why
+        there is none."""
         ego = self.ego
         rec = action.recovery
         if action.goal.kind in ("zone_pose", "parking_spot", "zone_exit"):
             return self._zone_goal(action)
-        if action.goal.kind == "u_turn" or (rec is not None and rec.spec.name == "U-turn"):
-            opp = [lid for lid in self._segment_lanes(self.lane_id)
-                   if not self._same_direction(lid, self.lane_id)]
-            if not opp:
+        if action.goal.kind == "u_turn" or (rec is not None and (
+                rec.spec.name == "U-turn" or rec.context == "U_TURN")):
+            opp = self._opposite_lane()
+            if opp is None:
                 return None, "no opposite-direction lane to turn into"
-            return ("uturn", opp[0]), ""
+            if rec is not None and rec.context == "U_TURN":   # the K-turn failed
+                return ("turn", opp, self._turned_round_goals(opp, rec.level)), ""
+            return ("uturn", opp), ""
         if rec is not None and rec.spec.offset is not None and rec.spec.offset < 0:
             c, sn = math.cos(ego.theta), math.sin(ego.theta)
             d = -rec.spec.offset
@@ -199,8 +231,10 @@ class MotionGlue:
                 return "lattice", "OK", "following the lattice plan", None, None
             # the rest of the path against this cycle's world model; AD* repairs it
             # if something now stands on it (sim.lattice_repair)
+            budget = self.p.lattice_expansions if self.uturn_target is None else \
+                self.p.turn_expansions            # a lattice U-turn under way
             check = kept.follow(self._map_like(kept.graph), self.committed[2],
-                                self.ego.pose, max_expansions=self.p.lattice_expansions)
+                                self.ego.pose, max_expansions=budget)
             if check.status == "free":
                 return "lattice", "OK", "following the lattice plan", None, None
             events.append(check.event())
@@ -220,36 +254,41 @@ class MotionGlue:
             self.committed = [key, np.array([[*self.ego.pose, 1.0]] * 2), 1, None]
             return "lattice", "OK", "at the zone goal already", None, None
         if isinstance(goal, tuple) and goal and goal[0] == "uturn":
-            lane = self.lanes[self.lane_id]
-            try:
-                u = onroad.plan_uturn(self.ego, lane, self.lanes[goal[1]], costmap,
-                                      vehicle=self.vehicle)
-            except Exception as err:
-                failures.append(("motion", f"K-turn: {type(err).__name__}: {err}"))
-                return "uturn", "BLOCKED", f"K-turn failed: {err}", None, None
-            if u.status != "OK":
+            done, why = self._k_turn(key, goal[1], costmap, failures)
+            if done or action.recovery is None:
+                # the U_TURN state: a failed K-turn is BLOCKED, and the executive's U_TURN
+                # recovery levels give the lattice turned-round goals
+                return "uturn", "OK" if done else "BLOCKED", why, None, None
+            # ROAD recovery level 6: the K-turn first (cheaper), then the lattice
+            events.append(f"K-turn BLOCKED ({why}): the lattice plans the U-turn")
+            goal = ("turn", goal[1], self._turned_round_goals(goal[1], 1))
+        turn_into = None
+        if isinstance(goal, tuple) and goal and goal[0] == "turn":
+            turn_into, goal = goal[1], goal[2]
+            if not goal:
                 self.committed = None
-                return "uturn", "BLOCKED", u.reason, None, None
-            poses = np.vstack([np.column_stack([lg.poses(), np.full(len(lg.poses()),
-                                                                      lg.direction)])
-                               for lg in u.legs])
-            self.committed = [key, poses, 0, None]
-            self.uturn_target = goal[1]
-            return "uturn", "OK", u.reason, None, None
+                return "lattice", "BLOCKED", "no turned-round goal on the lane", None, None
         goals = goal if isinstance(goal, list) else [goal]
         if self._lattice is None:
             self._lattice = car_lattice(self.p.resolution_m)
         reasons = []
+        budget = self.p.lattice_expansions if turn_into is None else self.p.turn_expansions
         for g in goals:
             try:
                 plan = plan_parking(costmap, self.ego.pose, g, lattice=self._lattice,
-                                    obstacles=costmap,
-                                    max_expansions=self.p.lattice_expansions)
+                                    obstacles=costmap, max_expansions=budget)
             except ValueError as err:
                 reasons.append(f"goal ({g[0]:.1f}, {g[1]:.1f}): {err}")
                 continue
             if plan.result.success and len(plan.poses) > 1:
                 self.committed = [key, plan.poses, 0, KeptPlan(plan)]
+                if turn_into is not None:
+                    # localisation puts Boss in that lane once it heads along it
+                    self.uturn_target = turn_into
+                    n_rev = int(np.sum(np.diff(plan.poses[:, 3]) != 0))
+                    events.append(f"U-turn on the lattice into lane {turn_into}: "
+                                  f"{n_rev} changes of direction, "
+                                  f"{plan.result.expansions} expansions")
                 return ("lattice", "OK", f"lattice plan {plan.result.status}, "
                         f"{plan.cost_seconds:.1f} s, eps {plan.result.epsilon:g}", None, None)
             reasons.append(f"goal ({g[0]:.1f}, {g[1]:.1f}): {plan.result.status} "
@@ -257,6 +296,24 @@ class MotionGlue:
         self.committed = None
         failures.append(("motion", "lattice planner: " + "; ".join(reasons)))
         return "lattice", "BLOCKED", "lattice planner found no path", None, None
+
+    def _k_turn(self, key, opposite: str, costmap, failures) -> tuple:
+        """Plan the K-turn into lane ``opposite`` and commit to it: ``(done, reason)``."""
+        try:
+            u = onroad.plan_uturn(self.ego, self.lanes[self.lane_id], self.lanes[opposite],
+                                  costmap, vehicle=self.vehicle)
+        except Exception as err:
+            failures.append(("motion", f"K-turn: {type(err).__name__}: {err}"))
+            return False, f"K-turn failed: {err}"
+        if u.status != "OK":
+            self.committed = None
+            return False, u.reason
+        poses = np.vstack([np.column_stack([lg.poses(), np.full(len(lg.poses()),
+                                                                  lg.direction)])
+                           for lg in u.legs])
+        self.committed = [key, poses, 0, None]
+        self.uturn_target = opposite
+        return True, u.reason
 
     # ------------------------------------------------------------------ vehicle
     def _advance(self, kind, result, speed_cap) -> np.ndarray:

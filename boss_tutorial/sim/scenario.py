@@ -199,7 +199,8 @@ BLOCKED_COURSE = dict(back_road=True, south_m=80.0, west_m=40.0, north_m=120.0,
                       checkpoints_y=(-50.0, 20.0, 50.0))
 
 
-def blocked_road_scenario(barrier_y: float = -25.0, cars=None) -> Scenario:
+def blocked_road_scenario(barrier_y: float = -25.0, cars=None,
+                          parked_y: float | None = None) -> Scenario:
     """A barrier closes the South Road; the checkpoints lie beyond it [edu].
 
     The course (:data:`BLOCKED_COURSE`: shorter roads than notebook 12's, and the Back
@@ -219,6 +220,11 @@ def blocked_road_scenario(barrier_y: float = -25.0, cars=None) -> Scenario:
         (-50 m) and the South Road's stop line.
     cars : list of ScriptedCar, optional
         Cars at the four-way stop (default: none).
+    parked_y : float, optional
+        Northing (from the intersection centre, m) of a car (4.8 x 1.9 m) parked in lane
+        1.2, the lane Boss turns into: at -40.5 m it stands beside where Boss stops
+        before the barrier, so the K-turn has no room and the lattice planner must turn
+        Boss round (behind the car).
 
     Returns
     -------
@@ -227,20 +233,30 @@ def blocked_road_scenario(barrier_y: float = -25.0, cars=None) -> Scenario:
     Raises
     ------
     ValueError
-        For a barrier that is not between checkpoint 1 and the stop line.
+        For a barrier that is not between checkpoint 1 and the stop line, or a parked
+        car not between checkpoint 1 and 6 m before the barrier.
     """
     if not (isinstance(barrier_y, (int, float)) and -45.0 <= barrier_y <= -15.0):
         raise ValueError(f"barrier_y must lie between -45 and -15 m (between checkpoint 1 "
                          f"and the stop line), got {barrier_y!r}")
+    if parked_y is not None and not (isinstance(parked_y, (int, float))
+                                     and -48.0 <= parked_y <= barrier_y - 6.0):
+        raise ValueError(f"parked_y must lie between -48 m and 6 m before the barrier "
+                         f"({barrier_y - 6.0:g} m), got {parked_y!r}")
     net, mission = load_small_course(**BLOCKED_COURSE)
     W = net.lanes["1.1"].width_m
     a = np.array(net.xy(net.lanes["3.1"].waypoints[-1].id))
     b = np.array(net.xy(net.lanes["4.1"].waypoints[-1].id))
     cx, cy = (a + b) / 2
-    barrier = Box(cx, cy + barrier_y, math.pi / 2, 1.5, 2 * W + 1.0)
-    return Scenario(net, mission, [barrier], list(cars or []), FourWayStop(lane_width=W),
+    obstacles = [Box(cx, cy + barrier_y, math.pi / 2, 1.5, 2 * W + 1.0)]
+    name = "small course with the Back Road, South Road blocked"
+    if parked_y is not None:
+        x = net.xy(net.lanes["1.2"].waypoints[0].id)[0]        # lane 1.2 runs south
+        obstacles.append(Box(x, cy + parked_y, -math.pi / 2, 4.8, 1.9))
+        name += ", a car parked in the lane to turn into"
+    return Scenario(net, mission, obstacles, list(cars or []), FourWayStop(lane_width=W),
                     (cx, cy), start_lane="1.1", start_station=2.0, lane_width_m=W,
-                    name="small course with the Back Road, South Road blocked")
+                    name=name)
 
 
 def lead_car_scenario(speed: float = 4.0, gap0: float = 25.0) -> Scenario:

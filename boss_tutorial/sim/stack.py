@@ -114,6 +114,9 @@ class StackParams:
         On-road planner parameters (default: 0.5 m offset step, lane width of the course).
     lattice_expansions : int
         AD* expansion budget of one lattice plan.
+    turn_expansions : int
+        AD* expansion budget of a U-turn on the lattice (the U_TURN recovery levels: a
+        multi-point turn searches much more of the lattice than a zone manoeuvre does).
     weights : CostWeights
         On-road cost weights (the planner's defaults: its obstacle cost leaves out what
         the lane's own curbs cost, so a 4 m lane's curb inflation does not pull Boss off
@@ -153,6 +156,7 @@ class StackParams:
     resolution_m: float = 0.5
     onroad: OnRoadParams | None = None
     lattice_expansions: int = 6000
+    turn_expansions: int = 24000
     weights: CostWeights = CostWeights()
     shoulder_m: float = 1.0
     switch_within_m: float = 1.0

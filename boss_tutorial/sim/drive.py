@@ -3,7 +3,8 @@
 :class:`MotionGlue` is the part of :class:`~boss_tutorial.sim.stack.Stack` that turns an
 :class:`~boss_tutorial.behavior.executive.Action` into a planner call (the on-road planner
 along the goal lane's centre-line, the lattice planner for recovery goals, the K-turn for a
-U-turn) and moves Boss along the chosen trajectory for one cycle.
+U-turn, and the lattice planner's turned-round goals when the K-turn has no room) and
+moves Boss along the chosen trajectory for one cycle.
 """
 
 from __future__ import annotations
@@ -188,9 +189,22 @@ class MotionGlue:
         :data:`TURN_STATIONS` for U_TURN recovery ``level`` about the point abeam of Boss.
 
         The lattice planner, with its reverse primitives, finds the multi-point turn to
-        one of them where the K-turn's fixed geometry (:func:`~boss_tutorial.motion.onroad.plan_uturn`)
-        found none: Boss treated a U-turn as a manoeuvre in a temporary zone planned on
-        its lattice (Likhachev & Ferguson 2009). Goals off the lane's ends are left out.
+        one of them where the K-turn's fixed geometry
+        (:func:`~boss_tutorial.motion.onroad.plan_uturn`) found none: Boss treated a
+        U-turn as a manoeuvre in a temporary zone planned on its lattice (Likhachev &
+        Ferguson 2009). Goals off the lane's ends are left out. The course's road map
+        has no DANGEROUS cells (road or lethal), so level 3 plans the goals of levels 1
+        and 2 again, from wherever Boss stands then.
+
+        Examples
+        --------
+        >>> from boss_tutorial.sim.scenario import blocked_road_scenario
+        >>> from boss_tutorial.sim.stack import Stack
+        >>> stack = Stack(blocked_road_scenario())     # Boss at y = -45 m, heading north
+        >>> [(round(y, 1), round(th, 2)) for _, y, th in stack._turned_round_goals("1.2", 1)]
+        [(-45.0, -1.57), (-40.0, -1.57)]
+
+        (Boss stands at the south end of the road: 5 m on along lane 1.2 is past its end.)
         """
         lane = self.lanes[lane_id]
         s0, _ = lane.project(self.ego.x, self.ego.y)

@@ -48,7 +48,9 @@ slides list "road blockages - clearly impassable zones" among perception's outpu
 recovery's blockage report at its U-turn level is wired too); a U-turn the route asks for
 is a K-turn (:func:`~boss_tutorial.motion.onroad.plan_uturn`) from a standstill (Boss
 brakes in its lane first) followed at the executive's cap, after which localisation puts
-Boss in the opposite lane; the lattice planner plans once per zone or recovery goal,
+Boss in the opposite lane; when the K-turn has no room, error recovery's U_TURN levels
+give the lattice planner turned-round goals in that lane (a multi-point turn, after which
+localisation does the same); the lattice planner plans once per zone or recovery goal,
 and the rest of its path is checked against the world model every cycle and repaired
 with the same AD* search when something stands on it (:mod:`.lattice_repair`; Boss kept
 AD* running and replanning at its own rate, this loop repairs only a blocked path).

@@ -130,7 +130,7 @@ def _stack():
                              StackParams(perception="perfect"))
     stack = _STACKS["s"]
     stack.ego, stack.lane_id = EgoState(*STOP_POSE, 0.0, 0.0), "1.1"
-    stack.committed, stack.uturn_target = None, None
+    stack.committed, stack.uturn_target, stack.blocked_spans = None, None, {}
     return stack
 
 
@@ -170,23 +170,31 @@ def test_the_u_turn_state_reports_a_failed_k_turn_as_blocked():
     assert stack.uturn_target is None
 
 
-@settings(max_examples=30, deadline=None)
+@settings(max_examples=40, deadline=None)
 @given(st.floats(5.0, 70.0), st.floats(-0.8, 0.8), st.floats(-0.4, 0.4),
-       st.integers(1, len(UTURN_LEVELS)), st.integers(0, 3))
-def test_every_u_turn_recovery_level_asks_for_turned_round_goals(s, d, dth, level, cycle):
+       st.integers(1, len(UTURN_LEVELS)), st.integers(0, 3),
+       st.none() | st.tuples(st.floats(0.0, 80.0), st.floats(0.5, 10.0)))
+def test_every_u_turn_recovery_level_asks_for_turned_round_goals(s, d, dth, level, cycle,
+                                                                  span):
     """Property: wherever Boss stands in lane 1.1 and at every U_TURN level of every
     cycle, the lattice gets goals on lane 1.2's centre-line facing along it, at the
-    level's stations about the point abeam of Boss (the ZONE ladder gave a pose ahead)."""
+    level's stations about the point abeam of Boss (the ZONE ladder gave a pose ahead);
+    levels 1 and 2 leave out exactly the goals with a blockage seen at or ahead of them
+    in lane 1.2, level 3 none."""
     stack = _stack()
     x, y, th = (float(v) for v in stack.lanes["1.1"].pose_at(s))
     stack.ego = EgoState(x - d, y, th + dth, 0.0, 0.0)    # lane 1.1 runs north (+y)
+    stack.blocked_spans = {} if span is None else {"1.2": [(span[0], span[0] + span[1])]}
     goal, why = stack._lattice_goal(_recovery_action("U_TURN", level, cycle), s)
     assert goal is not None and goal[0] == "turn" and goal[1] == "1.2", why
     opp = stack.lanes["1.2"]
     s0, _ = opp.project(stack.ego.x, stack.ego.y)
     rows = TURN_STATIONS.get(level) or TURN_STATIONS[1] + TURN_STATIONS[2]
     want = [ds for ds in rows if 0.0 <= s0 + ds <= opp.length]
-    assert len(goal[2]) == len(want) >= 1
+    if span is not None and level < 3:            # the span ends at or past the goal
+        want = [ds for ds in want if span[0] + span[1] < s0 + ds]
+    assert len(goal[2]) == len(want)
+    assert goal[2] or (span is not None and level < 3)
     for (gx, gy, gth), ds in zip(goal[2], want):
         sg, dg = opp.project(gx, gy)
         assert abs(dg) < 1e-6 and abs(sg - (s0 + ds)) < 1e-6

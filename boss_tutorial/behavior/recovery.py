@@ -103,11 +103,11 @@ ZONE_LEVELS = (
 #: opposite lane, facing its way; ``sim.drive.TURN_STATIONS`` says where).
 UTURN_LEVELS = (
     RecoveryLevel(1, "turn nearby", "lattice", "turned round in the opposite lane, abeam "
-                  "or 5 m on or back"),
+                  "or 5 m on or back, facing no blockage seen"),
     RecoveryLevel(2, "turn farther", "lattice", "turned round in the opposite lane, 10 "
-                  "to 15 m on or back"),
-    RecoveryLevel(3, "relaxed", "lattice", "levels 1-2 again with DANGEROUS cells "
-                  "traversable", allow_dangerous=True),
+                  "to 15 m on or back, facing no blockage seen"),
+    RecoveryLevel(3, "relaxed", "lattice", "levels 1-2 again, blockages or not, with "
+                  "DANGEROUS cells traversable", allow_dangerous=True),
 )
 
 LEVEL_TABLES = {"ROAD": ROAD_LEVELS, "INTERSECTION": INTERSECTION_LEVELS,

@@ -81,8 +81,9 @@ def _stretch(lane, s0: float, s1: float):
 
 #: Where the U_TURN recovery levels put their turned-round goals: stations along the
 #: opposite lane from the point abeam of Boss (m; positive: on in that lane's direction,
-#: where Boss drives once turned round), in order of preference [edu]. Level 3 (DANGEROUS
-#: cells traversable) tries both rows.
+#: where Boss drives once turned round), in order of preference [edu]. Levels 1 and 2 leave
+#: out a goal that faces a blockage the world model saw in that lane; level 3 (the relaxed
+#: level) tries both rows, blockages or not.
 TURN_STATIONS = {1: (0.0, 5.0, -5.0), 2: (10.0, -10.0, 15.0, -15.0)}
 
 
@@ -192,9 +193,12 @@ class MotionGlue:
         one of them where the K-turn's fixed geometry
         (:func:`~boss_tutorial.motion.onroad.plan_uturn`) found none: Boss treated a
         U-turn as a manoeuvre in a temporary zone planned on its lattice (Likhachev &
-        Ferguson 2009). Goals off the lane's ends are left out. The course's road map
-        has no DANGEROUS cells (road or lethal), so level 3 plans the goals of levels 1
-        and 2 again, from wherever Boss stands then.
+        Ferguson 2009). Goals off the lane's ends are left out, and at levels 1 and 2 so
+        are goals with a blockage the world model saw (``blocked_spans``) at or ahead of
+        them in the lane: turned round there, Boss would face it (say, the parked car
+        that left the K-turn no room). The course's road map has no DANGEROUS cells (road
+        or lethal), so level 3 plans every goal of levels 1 and 2, from wherever Boss
+        stands then.
 
         Examples
         --------
@@ -209,8 +213,10 @@ class MotionGlue:
         lane = self.lanes[lane_id]
         s0, _ = lane.project(self.ego.x, self.ego.y)
         rows = TURN_STATIONS.get(level) or TURN_STATIONS[1] + TURN_STATIONS[2]
+        seen = self.blocked_spans.get(lane_id, []) if level in TURN_STATIONS else []
         return [tuple(float(v) for v in lane.pose_at(s0 + ds)) for ds in rows
-                if 0.0 <= s0 + ds <= lane.length]
+                if 0.0 <= s0 + ds <= lane.length
+                and not any(s1 >= s0 + ds for _, s1 in seen)]
 
     def _lattice_goal(self, action: Action, s: float):
         """A goal for a lattice action (a pose, a list of poses, ``("uturn", lane)`` for
@@ -281,7 +287,8 @@ class MotionGlue:
             turn_into, goal = goal[1], goal[2]
             if not goal:
                 self.committed = None
-                return "lattice", "BLOCKED", "no turned-round goal on the lane", None, None
+                return ("lattice", "BLOCKED", f"no turned-round goal in lane {turn_into} "
+                        "clear of the blockages seen", None, None)
         goals = goal if isinstance(goal, list) else [goal]
         if self._lattice is None:
             self._lattice = car_lattice(self.p.resolution_m)

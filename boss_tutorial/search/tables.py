@@ -7,9 +7,10 @@ much of their speed:
 
 * on a graph that numbers its states ``0 .. num_states - 1`` (a grid numbers its cells
   ``y * width + x``) the values live in a flat Python list, read as ``table[s]``: about
-  twice as fast as ``dict.get(s, inf)`` (``benchmarks/bench_dstar_lite.py``), the same
-  choice A* makes for its g (:func:`~boss_tutorial.search.astar.state_tables`);
-* on any other graph (named states, lattice tuples) in a dictionary that answers
+  twice as fast as ``dict.get(s, inf)`` (24 against 46 ns a read, measured on the course's
+  machine; D* Lite's first search on a 512 x 512 grid took 15 % less time with lists), the
+  same choice A* makes for its g (:func:`~boss_tutorial.search.astar.state_tables`);
+* on any other graph (named states, a lattice's ids) in a dictionary that answers
   infinity for a state it has not seen (and then remembers it).
 
 The planners' loops read that ``table`` directly. People, exercises and drawings read

@@ -22,7 +22,8 @@ from boss_tutorial.mission import (
 )
 from boss_tutorial.search.costs import COST_SCALE, INF, edge_cost
 from boss_tutorial.search.trace import Trace
-from boss_tutorial.world.rndf import load_course, load_mission, read_rndf
+from boss_tutorial.world.mdf import load_mission
+from boss_tutorial.world.rndf import load_course, read_rndf
 
 START = {"sample": "1.1.1", "final_event": "68.1.2"}
 

@@ -24,7 +24,8 @@ from hypothesis import strategies as st
 from boss_tutorial.paths import data_path, package_data_dir
 from boss_tutorial.world.movingai import MapFormatError, read_map, read_scen
 from boss_tutorial.world.mprim import MprimFormatError, read_mprim
-from boss_tutorial.world.rndf import RNDFFormatError, load_course, read_mdf, read_rndf
+from boss_tutorial.world.mdf import read_mdf
+from boss_tutorial.world.rndf import RNDFFormatError, load_course, read_rndf
 from boss_tutorial.world.tokens import TokenError, parse_float, parse_int
 
 #: Seconds one read of one mutant may take; a defect of this kind took 20 s and more.

@@ -11,14 +11,13 @@ import pytest
 
 from boss_tutorial.paths import data_path
 from boss_tutorial.search.costs import edge_cost
+from boss_tutorial.world.mdf import load_mission, read_mdf
 from boss_tutorial.world.rndf import (
     FOOT,
     MPH,
     RNDFFormatError,
     load_course,
-    load_mission,
     local_projection,
-    read_mdf,
     read_rndf,
 )
 

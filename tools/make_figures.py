@@ -36,7 +36,8 @@ def astar_vs_dijkstra(path):
 
 def final_event(path):
     from boss_tutorial.viz.roads import draw_network
-    from boss_tutorial.world.rndf import load_course, load_mission
+    from boss_tutorial.world.mdf import load_mission
+    from boss_tutorial.world.rndf import load_course
 
     final = load_course("final_event")
     mission = load_mission("final_event", final)

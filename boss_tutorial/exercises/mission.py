@@ -17,7 +17,8 @@ import math
 import networkx as nx
 
 from ..mission import MissionPlanner, value_function
-from ..world.rndf import load_course, load_mission
+from ..world.mdf import load_mission
+from ..world.rndf import load_course
 from .grading import run_cases
 
 

@@ -84,7 +84,8 @@ Interface for the behavioral executive
 
 Example
 -------
->>> from boss_tutorial.world.rndf import load_course, load_mission
+>>> from boss_tutorial.world.mdf import load_mission
+>>> from boss_tutorial.world.rndf import load_course
 >>> net = load_course("sample")
 >>> planner = MissionPlanner(net, load_mission("sample", net))
 >>> r = planner.route("1.1.1", time=0.0)
@@ -104,7 +105,8 @@ import numpy as np
 from ..search.costs import COST_SCALE, INF, edge_cost
 from ..search.queue import PriorityQueue
 from ..search.result import NO_PATH, SOLVED, Iteration, PlanResult
-from ..world.rndf import Mission, RoadNetwork, natural_key
+from ..world.mdf import Mission
+from ..world.rndf import RoadNetwork, natural_key
 
 
 @dataclass(frozen=True)

@@ -53,7 +53,8 @@ from pathlib import Path
 
 import numpy as np
 
-from ..world.rndf import FOOT, Mission, RoadNetwork, WGS84_A, WGS84_E2, read_mdf, read_rndf
+from ..world.mdf import Mission, read_mdf
+from ..world.rndf import FOOT, RoadNetwork, WGS84_A, WGS84_E2, read_rndf
 
 #: Latitude / longitude the course is written about (the former George AFB, Victorville).
 ORIGIN_LATLON = (34.5820, -117.3790)

@@ -47,7 +47,8 @@ import numpy as np
 
 from ..paths import data_path
 from ..world.inflation import Box
-from ..world.rndf import load_course, read_mdf
+from ..world.mdf import read_mdf
+from ..world.rndf import load_course
 from .scenario import LaneCar, Scenario
 
 #: The course's own mission file (not DARPA's), in the package data.

@@ -5,8 +5,8 @@ from .grid import GridGraph
 from .inflation import Box, Circle, Footprint, Polygon, distance_transform, inflate, obstacle_map
 from .movingai import MapFormatError, MovingAIMap, Scenario, read_map, read_scen
 from .mprim import MotionPrimitive, MprimFormatError, MprimSet, read_mprim, write_mprim
-from .rndf import (Mission, RNDFFormatError, RoadNetwork, load_course, load_mission, read_mdf,
-                   read_rndf)
+from .mdf import Mission, load_mission, read_mdf
+from .rndf import RNDFFormatError, RoadNetwork, load_course, read_rndf
 from .tracks import Lane, Prediction, Track, predict
 
 __all__ = ["DANGEROUS", "FREE", "LETHAL", "CostMap", "GridGraph", "MapFormatError",

@@ -241,3 +241,59 @@ def test_bad_parked_car_position_is_rejected():
         blocked_road_scenario(parked_y=-20.0)          # past the barrier
     with pytest.raises(ValueError, match="parked_y"):
         blocked_road_scenario(parked_y=float("nan"))
+
+
+# --------------------------------------------------------------------------- the car behind
+#: Regression: with the car parked behind where Boss stops (parked_y -46 and -48 m), every
+#: turned-round goal clear of it lay 10-15 m behind Boss, at the back edge of the cost-map
+#: window (15 m behind him, the on-road planner's); AD* found no path to them, level 3 then
+#: turned Boss round facing the car, and the mission planner ordered U-turns back and forth
+#: between lanes 1.1 and 1.2 until the time ran out. A lattice turn now plans in a window
+#: centred on Boss. (-40.5 m, the car beside Boss, is the module's run above.)
+@pytest.mark.parametrize("parked_y, perception", [(-46.0, "tracker"), (-48.0, "perfect")])
+def test_boss_turns_round_behind_a_car_parked_behind_him(parked_y, perception):
+    run = run_stack(blocked_road_scenario(parked_y=parked_y), t_max=T_LIMIT,
+                    params=StackParams(perception=perception))
+    assert run.finished and run.reason == "mission complete", run.reason
+    ev = [e for _, e in run.events]
+    # one U-turn, never undone: Boss turns into lane 1.2 once and never back
+    assert sum(e.startswith("U-turn on the lattice into lane") for e in ev) == 1
+    assert "now in lane 1.2 (U-turn from 1.1)" in ev
+    assert not any("U-turn from 1.2" in e for e in ev)
+    # by a goal clear of the car (levels 1 and 2), not level 3's goals facing it
+    turning = [r.action.recovery for r in run.log if r.action.recovery is not None
+               and r.action.recovery.context == "U_TURN"]
+    assert turning and max(a.level for a in turning) <= 2
+    car = run.scenario.obstacles[1]
+    lane = run.scenario.network.lanes["1.2"]
+    from boss_tutorial.world.tracks import Lane
+    centre = Lane([w.xy for w in lane.waypoints])
+    s_car, _ = centre.project(car.x, car.y)
+    t_done = next(t for t, e in run.events if "U-turn done by the lattice planner" in e)
+    done = next(r for r in run.log if r.time >= t_done)
+    assert centre.project(done.ego[0], done.ego[1])[0] > s_car     # turned round past it
+    polys = [ob.polygon().vertices for ob in run.scenario.obstacles]
+    for pose in _driven_poses(run):
+        for k, poly in enumerate(polys):
+            assert not _overlap(ego_box(pose), poly), f"obstacle {k} at {pose}"
+    assert not any("COLLISION" in e for e in ev)
+
+
+def test_a_lattice_turn_plans_in_a_window_about_boss():
+    """Regression (the glue): Boss at the barrier, the car 4 m behind him in lane 1.2;
+    U_TURN level 2's goals lie past the car, 10 and 15 m behind Boss, and the lattice
+    reaches the first (on main it found no path: the window ended 15 m behind Boss)."""
+    stack = Stack(blocked_road_scenario(parked_y=-46.0), StackParams(perception="perfect"))
+    stack.ego, stack.lane_id = EgoState(*STOP_POSE, 0.0, 0.0), "1.1"
+    stack.blocked_spans = {}
+    stack._detect_blockages(stack._visible(), [])
+    cm = stack._costmap_window(stack._visible())
+    failures, events = [], []
+    kind, status, why, _, _ = stack._motion(_recovery_action("U_TURN", 2), 38.0, [], cm,
+                                            failures, events)
+    assert (kind, status) == ("lattice", "OK"), (why, failures)
+    assert stack.uturn_target == "1.2"
+    end = stack.committed[1][-1]
+    car = stack.sc.obstacles[1]
+    assert end[1] < car.y - car.length / 2 - 1.0          # south of the car (lane 1.2 runs south)
+    assert abs(_wrap(end[2] + math.pi / 2)) < 0.2          # facing along lane 1.2

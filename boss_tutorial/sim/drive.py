@@ -290,6 +290,11 @@ class MotionGlue:
                 return ("lattice", "BLOCKED", f"no turned-round goal in lane {turn_into} "
                         "clear of the blockages seen", None, None)
         goals = goal if isinstance(goal, list) else [goal]
+        if turn_into is not None:
+            # a turn goes back as far as it goes on: the goals clear of a blockage beside
+            # Boss lie behind him, where the window ahead of him (the on-road planner's)
+            # leaves the lattice no room to turn in; this plan gets one centred on Boss
+            costmap = self._costmap_window(self._visible(), behind_m=self.p.window_m / 2)
         if self._lattice is None:
             self._lattice = car_lattice(self.p.resolution_m)
         reasons = []

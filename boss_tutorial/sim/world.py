@@ -110,24 +110,25 @@ class WorldGlue:
         return box_polygon(x + s * math.cos(th), y + s * math.sin(th), th, vp.length_m,
                            vp.width_m)
 
-    def _window_cells(self) -> tuple:
+    def _window_cells(self, behind_m: float | None = None) -> tuple:
         """``(ix0, iy0, n)``: the global cells of the window around Boss (most of it
-        ahead)."""
+        ahead; ``behind_m`` of it behind Boss, default ``window_behind_m``)."""
         half = self.p.window_m / 2
-        ahead = half - self.p.window_behind_m
+        ahead = half - (self.p.window_behind_m if behind_m is None else behind_m)
         cx = self.ego.x + ahead * math.cos(self.ego.theta)
         cy = self.ego.y + ahead * math.sin(self.ego.theta)
         r = self.roadmap.resolution
         return (int(math.floor((cx - half) / r)), int(math.floor((cy - half) / r)),
                 int(round(2 * half / r)))
 
-    def _costmap_window(self, visible, cells=None) -> CostMap:
+    def _costmap_window(self, visible, cells=None, behind_m=None) -> CostMap:
         """The local cost map the planners get: the road and the static obstacles (those
         visible with perfect perception, the evidence grid's confirmed cells with the
-        tracker), in a window about Boss, or over ``cells = (ix0, iy0, width, height)``
-        of the global cell lattice."""
+        tracker), in a window about Boss (``behind_m`` of it behind him: see
+        :meth:`_window_cells`), or over ``cells = (ix0, iy0, width, height)`` of the
+        global cell lattice."""
         if cells is None:
-            ix0, iy0, n = self._window_cells()
+            ix0, iy0, n = self._window_cells(behind_m)
             cells = (ix0, iy0, n, n)
         ix0, iy0, w, h = cells
         cm = self.roadmap.window(ix0, iy0, w, h)

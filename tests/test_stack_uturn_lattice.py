@@ -297,3 +297,25 @@ def test_a_lattice_turn_plans_in_a_window_about_boss():
     car = stack.sc.obstacles[1]
     assert end[1] < car.y - car.length / 2 - 1.0          # south of the car (lane 1.2 runs south)
     assert abs(_wrap(end[2] + math.pi / 2)) < 0.2          # facing along lane 1.2
+
+
+@settings(max_examples=30, deadline=None)
+@given(st.floats(5.0, 70.0), st.floats(-0.8, 0.8), st.floats(-0.4, 0.4))
+def test_every_turned_round_goal_has_room_in_the_turn_window(s, d, dth):
+    """Property (the class of the defect above): wherever Boss stands in lane 1.1, every
+    turned-round goal of every level (the stations on and back along lane 1.2), with
+    Boss's footprint there, lies at least 10 m inside the cost map the lattice turn
+    plans in: room to manoeuvre to it, on both sides of Boss. The on-road planner's
+    window (15 m behind Boss) put the goals 10-15 m back at its edge."""
+    stack = _stack()
+    x, y, th = (float(v) for v in stack.lanes["1.1"].pose_at(s))
+    stack.ego = EgoState(x - d, y, th + dth, 0.0, 0.0)
+    cm = stack._turn_costmap()
+    x0, y0 = cm.origin
+    x1, y1 = x0 + cm.width * cm.resolution, y0 + cm.height * cm.resolution
+    goals = stack._turned_round_goals("1.2", len(UTURN_LEVELS))    # every station
+    assert goals
+    for g in goals:
+        box = np.asarray(ego_box(g))
+        assert box[:, 0].min() - x0 >= 10.0 and x1 - box[:, 0].max() >= 10.0, g
+        assert box[:, 1].min() - y0 >= 10.0 and y1 - box[:, 1].max() >= 10.0, g

@@ -218,6 +218,27 @@ class MotionGlue:
                 if 0.0 <= s0 + ds <= lane.length
                 and not any(s1 >= s0 + ds for _, s1 in seen)]
 
+    def _turn_costmap(self):
+        """The cost map a lattice U-turn plans in: the window centred on Boss [edu].
+
+        A turn goes back as far as it goes on: with a blockage beside or just behind
+        Boss, the turned-round goals clear of it lie 10-15 m behind him, where the
+        on-road planner's window (``window_behind_m``, 15 m) leaves the lattice no room
+        to reach them (AD* found no path, and the relaxed level turned Boss round to
+        face the blockage).
+
+        Examples
+        --------
+        >>> from boss_tutorial.sim.scenario import blocked_road_scenario
+        >>> from boss_tutorial.sim.stack import Stack
+        >>> stack = Stack(blocked_road_scenario())     # Boss at y = -45 m, heading north
+        >>> cm = stack._turn_costmap()
+        >>> round(cm.origin[1] - stack.ego.y), round(cm.origin[1] + cm.height * cm.resolution
+        ...                                          - stack.ego.y)
+        (-40, 40)
+        """
+        return self._costmap_window(self._visible(), behind_m=self.p.window_m / 2)
+
     def _lattice_goal(self, action: Action, s: float):
         """A goal for a lattice action (a pose, a list of poses, ``("uturn", lane)`` for
         a K-turn or ``("turn", lane, poses)`` for turned-round lattice goals), and why
@@ -291,10 +312,7 @@ class MotionGlue:
                         "clear of the blockages seen", None, None)
         goals = goal if isinstance(goal, list) else [goal]
         if turn_into is not None:
-            # a turn goes back as far as it goes on: the goals clear of a blockage beside
-            # Boss lie behind him, where the window ahead of him (the on-road planner's)
-            # leaves the lattice no room to turn in; this plan gets one centred on Boss
-            costmap = self._costmap_window(self._visible(), behind_m=self.p.window_m / 2)
+            costmap = self._turn_costmap()
         if self._lattice is None:
             self._lattice = car_lattice(self.p.resolution_m)
         reasons = []

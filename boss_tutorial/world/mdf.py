@@ -22,8 +22,7 @@ import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from .rndf import (MPH, RNDFFormatError, RoadNetwork, _count, _Cursor, _float, _int,
-                   _read_lines, course_path, load_course)
+from .rndf import MPH, RoadNetwork, _count, _float, _int, _open, course_path, load_course
 
 
 @dataclass(frozen=True)
@@ -91,10 +90,7 @@ def read_mdf(path, network: RoadNetwork | None = None) -> Mission:
     ([1, 8, 12], 13.411)
     """
     path = Path(path)
-    lines = _read_lines(path)
-    if not lines:
-        raise RNDFFormatError(path, 1, "empty file")
-    cur = _Cursor(path, lines)
+    cur = _open(path)
     _, (name,) = cur.expect("MDF_name")
     _, (rndf_name,) = cur.expect("RNDF")
     header = {"format_version": None, "creation_date": None}

@@ -315,6 +315,15 @@ class _Cursor:
         return line, tokens[1:]
 
 
+def _open(path: Path) -> _Cursor:
+    """A cursor over the token lines of ``path`` (an RNDF or an MDF); an empty file is an
+    error."""
+    lines = _read_lines(path)
+    if not lines:
+        raise RNDFFormatError(path, 1, "empty file")
+    return _Cursor(path, lines)
+
+
 def _int(cur, text, line, what):
     try:
         return parse_int(text, what)
@@ -609,10 +618,7 @@ def read_rndf(path) -> RoadNetwork:
     ('lane', 85.39)
     """
     path = Path(path)
-    lines = _read_lines(path)
-    if not lines:
-        raise RNDFFormatError(path, 1, "empty file")
-    cur = _Cursor(path, lines)
+    cur = _open(path)
     _, (name,) = cur.expect("RNDF_name")
     ln_seg, (t,) = cur.expect("num_segments")
     num_segments = _count(cur, t, ln_seg, "num_segments")
